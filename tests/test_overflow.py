@@ -5,6 +5,7 @@ import pytest
 
 from arso_bench import Problem, ProblemError, State, performance_index, reference, simulate
 from arso_bench.engine.naive import naive_J
+from arso_bench.engine.realtime import METHODS, realtime_J
 from arso_bench.engine.steppers import milne_reynolds, rk4_at_T
 from arso_bench.index import dominates
 
@@ -43,6 +44,12 @@ def test_steppers_abort_on_overflow_to_inf():
     p = _problem("kink", _kink)  # RK4 at T: -10 T = -5 is outside its stability interval
     assert np.array_equal(rk4_at_T(p), np.full(2, np.inf))
     assert np.array_equal(milne_reynolds(p), np.full(2, np.inf))
+
+
+@pytest.mark.parametrize("name", sorted(METHODS))
+def test_real_time_methods_abort_on_overflow_to_inf(name):
+    # the explicit Runge-Kutta ones reached [inf, 0.]: only NaN was caught, and inf <= +inf
+    assert np.array_equal(realtime_J(_problem("kink", _kink), name), np.full(2, np.inf))
 
 
 def test_reference_that_overflows_is_refused():

@@ -66,6 +66,7 @@ import numpy as np
 
 from ..operators import REAL_TIME
 from ..problem import Problem
+from .reference import inside
 from .simulation import grid
 
 DESCRIPTIONS = {name: text for name, _, text in REAL_TIME}
@@ -173,7 +174,7 @@ def trajectory(problem: Problem, method: RealTimeMethod) -> np.ndarray | None:
     with np.errstate(all="ignore"):
         for k in range(problem.M):
             x = np.asarray(method.step(f, x, F, T, U[k]), dtype=float)
-            if not np.all((x >= g.lo) & (x <= g.hi)):  # also catches NaN
+            if not inside(x, g.lo, g.hi):
                 return None
             X.append(x)
             F = [np.asarray(f(x, u_grid[k + 1]), dtype=float)] + F[:-1]

@@ -13,6 +13,12 @@ import numpy as np
 from ..problem import Problem, ProblemError
 
 
+def inside(x, lo, hi) -> bool:
+    """Whether x is finite and within [lo, hi]: non-finite is an abort whatever the bounds
+    (with the default bound +inf, inf <= hi would pass)."""
+    return bool(np.all(np.isfinite(x) & (x >= lo) & (x <= hi)))
+
+
 def rk4_step(f, x: np.ndarray, h: float, u0, u_half, u1) -> np.ndarray:
     """One classical RK4 step of x' = f(x, u), the input given at t, t + h/2 and t + h."""
     k1 = np.array(f(x, u0), dtype=float)
@@ -39,7 +45,7 @@ def rk4_reference(problem: Problem) -> np.ndarray:
     with np.errstate(all="ignore"):
         for m in range(M * s):
             x = rk4_step(f, x, h, *U[m])
-            if not np.all(np.isfinite(x) & (x >= lo) & (x <= hi)):
+            if not inside(x, lo, hi):
                 raise ProblemError(f"{problem.name}: the RK4 reference itself leaves the state "
                                    f"bounds or diverges at t = {(m + 1) * h:g} s")
             if (m + 1) % s == 0:

@@ -13,13 +13,8 @@ from __future__ import annotations
 import numpy as np
 
 from ..problem import Problem
-from .reference import rk4_step
+from .reference import inside, rk4_step
 from .simulation import grid
-
-
-def _inside(x, lo, hi) -> bool:
-    # Non-finite is an abort whatever the bounds: with the default bound +inf, inf <= hi.
-    return bool(np.all(np.isfinite(x) & (x >= lo) & (x <= hi)))
 
 
 def _J(problem: Problem, X: np.ndarray | None) -> np.ndarray:
@@ -42,7 +37,7 @@ def rk4_at_T(problem: Problem) -> np.ndarray:
     with np.errstate(all="ignore"):
         for k in range(problem.M):
             x = rk4_step(f, x, T, g.U[k], g.U[k], g.U[k])
-            if not _inside(x, g.lo, g.hi):
+            if not inside(x, g.lo, g.hi):
                 return _J(problem, None)
             X.append(x)
     return _J(problem, np.array(X))
@@ -83,10 +78,10 @@ def milne_reynolds(problem: Problem, m: int = 2) -> np.ndarray:
                 x = X[k - 2] + 3 * T / 8 * (fp + 3 * F[k] + 3 * F[k - 1] + F[k - 2])
             else:
                 x = X[k - 1] + T / 3 * (fp + 4 * F[k] + F[k - 1])
-            if not _inside(x, g.lo, g.hi):
+            if not inside(x, g.lo, g.hi):
                 return _J(problem, None)
             X.append(x)
             F.append(np.array(f(x, U[k + 1])))
-    if not all(_inside(x, g.lo, g.hi) for x in X):
+    if not all(inside(x, g.lo, g.hi) for x in X):
         return _J(problem, None)
     return _J(problem, np.array(X))
