@@ -4,6 +4,7 @@ import numpy as np
 import pytest
 
 from arso_bench import Problem, ProblemError, State, performance_index, reference, simulate
+from arso_bench.analysis.abort import explain_abort
 from arso_bench.engine.naive import naive_J
 from arso_bench.engine.realtime import METHODS, realtime_J
 from arso_bench.engine.steppers import milne_reynolds, rk4_at_T
@@ -50,6 +51,16 @@ def test_steppers_abort_on_overflow_to_inf():
 def test_real_time_methods_abort_on_overflow_to_inf(name):
     # the explicit Runge-Kutta ones reached [inf, 0.]: only NaN was caught, and inf <= +inf
     assert np.array_equal(realtime_J(_problem("kink", _kink), name), np.full(2, np.inf))
+
+
+def _grow_b(x, u):
+    return (0.0, x[1])
+
+
+def test_abort_names_the_state_that_overflowed_to_inf():
+    p = _problem("grow-b", _grow_b, x0=(0.0, 1.0))  # b grows 5e5-fold a step: inf at k = 55
+    a = explain_abort(p, [1e6], simulate(p, [1e6]))
+    assert a.state == "b" and a.value == np.inf and a.t == p.T * 55
 
 
 def test_reference_that_overflows_is_refused():

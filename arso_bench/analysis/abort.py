@@ -108,7 +108,7 @@ def first_exit(problem: Problem, lambdas, X: np.ndarray) -> tuple[int, int, floa
             acc = acc + l * xdot[max(k - 1 - j, 0)]
         x = x + T * acc
     lo, hi = problem.limits
-    out = ~((x >= lo) & (x <= hi))
+    out = ~(np.isfinite(x) & (x >= lo) & (x <= hi))  # inf <= +inf: finite first
     i = int(np.argmax(out)) if out.any() else 0
     return k, i, float(x[i])
 
