@@ -3,9 +3,9 @@ and uncharged, and the runs and the sweep count exactly how many would have run 
 and how many would have improved the best so far."""
 import json
 import time
-import time
 
 import numpy as np
+import pytest
 
 from arso_bench.cli.main import main
 from arso_bench.engine.simulation import performance_index
@@ -39,6 +39,18 @@ def test_a_screened_candidate_worse_than_the_best_is_not_counted_better():
     obj.vector((0.395,))  # the best one-parameter operator the screen passes
     assert obj.evaluations == 1 and obj.screened == 0 and obj.best_score < 0
     obj.vector((1.0,))  # forward difference: rejected, runs, score 0 (worse)
+    assert (obj.screened, obj.screened_run, obj.screened_better) == (1, 1, 0)
+
+
+@pytest.mark.parametrize("vector_rule", [False, True])
+def test_a_screened_candidate_that_ties_the_best_is_not_counted_better(vector_rule):
+    # Improvement is strict under both rules (a lower score; dominance, some J_i lower), so
+    # the best itself, screened when asked again, would not have improved on itself.
+    obj = Objective(get_problem("aircraft12"), 1, budget=10, screen=True,
+                    vector_rule=vector_rule)
+    obj.vector((0.395,))
+    obj._screen = lambda lam: True  # from here the screen rejects every candidate
+    obj.vector((0.395,))
     assert (obj.screened, obj.screened_run, obj.screened_better) == (1, 1, 0)
 
 
