@@ -3,6 +3,7 @@ from fractions import Fraction as Fr
 
 import numpy as np
 import pytest
+from scipy.integrate import solve_ivp
 
 from arso_bench.cli.main import main
 from arso_bench.engine.evaluate import operator_J
@@ -43,8 +44,15 @@ def u_smooth(t):
     return np.sin(3.0 * t) + 0.5 * t
 
 
-def fine(f, x0=0.5, t_end=2.0, h=1e-4):
-    return solve(METHODS["rk4-stage-u"], f, u_smooth, x0, h, t_end)
+def exact(f, t_end, x0=0.5):
+    """x(t_end) of x' = f(x, u_smooth(t)), x(0) = x0, by scipy's DOP853 at rtol 1e-13: an
+    exact solution independent of the methods under test (t_end < 0 runs backwards)."""
+    return solve_ivp(lambda t, x: f(x, u_smooth(t)), (0.0, t_end), [x0], method="DOP853",
+                     rtol=1e-13, atol=1e-15).y[0, -1]
+
+
+def fine(f):
+    return exact(f, 2.0)
 
 
 @pytest.mark.parametrize("name, p_linear, p_nonlinear", [
@@ -134,19 +142,14 @@ def test_multistep_orders_from_an_exact_start_and_from_rest(name, order, from_re
                         [np.full(1, 1 / (1 + j * T) ** 2) for j in range(m.memory)], T,
                         [0.0] * len(m.offsets))[0] - 1 / (1 - T)) for T in (0.02, 0.01)]
     assert np.log2(local[0] / local[1]) == pytest.approx(order + 1, abs=0.15)
-    # Global order on x' = -2 x + u from the exact history (the solution before 0 by RK4,
+    # Global order on x' = -2 x + u from the exact history (the solution before 0 by DOP853,
     # backwards): the method's order.
-    back = {}
-
     def past(t):
-        if t not in back:
-            back[t] = solve(METHODS["rk4-stage-u"], linear, u_smooth, 0.5, -1e-4, t) \
-                if t < 0 else 0.5
-        return back[t]
-    exact = fine(linear)
-    assert observed_order(m, linear, u_smooth, exact, past) == pytest.approx(order, abs=0.2)
+        return exact(linear, t) if t < 0 else 0.5
+    x_end = fine(linear)
+    assert observed_order(m, linear, u_smooth, x_end, past) == pytest.approx(order, abs=0.2)
     if from_rest is not None:
-        assert observed_order(m, linear, u_smooth, exact) == pytest.approx(from_rest, abs=0.2)
+        assert observed_order(m, linear, u_smooth, x_end) == pytest.approx(from_rest, abs=0.2)
 
 
 def test_rtrk4_tableau_meets_the_linear_order_4_conditions_exactly():
