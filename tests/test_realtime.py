@@ -7,7 +7,8 @@ from scipy.integrate import solve_ivp
 
 from arso_bench.cli.main import main
 from arso_bench.engine.evaluate import operator_J
-from arso_bench.engine.realtime import METHODS, realtime_J
+from arso_bench import Problem, State
+from arso_bench.engine.realtime import METHODS, RK4_HELD, realtime_J, trajectory
 from arso_bench.engine.simulation import grid
 from arso_bench.lookup import get_problem
 from arso_bench.operators import get_operator
@@ -182,6 +183,24 @@ def test_real_time_methods_use_only_inputs_available_in_time():
         "rtrk-2": 2, "rtrk-3": 3, "rtrk-4": 4, "rtpc-2": 2, "rtam-4": 2, "rtpc-233": 3,
         "rk4-stage-u": 4}
     assert all(get_operator(n).evals_per_step == m.evals for n, m in METHODS.items())
+    assert RK4_HELD.evals == get_operator("rk4").evals_per_step == 4
+    # The history each step reads: one derivative for Runge-Kutta, the predictors' for the rest.
+    assert {n: m.memory for n, m in METHODS.items()} == {
+        "rtrk-2": 1, "rtrk-3": 1, "rtrk-4": 1, "rtpc-2": 2, "rtam-4": 4, "rtpc-233": 2,
+        "rk4-stage-u": 1}
+
+
+def _staircase(t):
+    return (np.floor(t / 0.5),)  # u = k on [kT, (k+1)T), T = 0.5: jumps on the grid
+
+
+def test_a_stage_at_the_end_of_the_step_sees_the_input_just_before_the_jump():
+    # x' = u: rk4-stage-u's last stage is at t_k + T, the next grid point; it must read u = k,
+    # not u = k + 1, as the reference does, so every step adds exactly T k.
+    p = Problem("stairs", (State("x"),), lambda x, u: (0.0 * x[0] + u[0],), _staircase,
+                x0=(0.0,), T=0.5, horizon=5.0)
+    X = trajectory(p, METHODS["rk4-stage-u"])[:, 0]
+    np.testing.assert_allclose(X, 0.5 * np.cumsum(np.r_[0.0, np.arange(p.M)]), rtol=0, atol=1e-14)
 
 
 def test_rtrk2_on_a_problem_matches_a_loop_written_out():

@@ -98,8 +98,9 @@ class RealTimeMethod:
     description: str = ""
 
 
-def explicit_rk(c, A, b) -> Callable:
-    """The step of the explicit Runge-Kutta tableau (c, A, b); stage 1 is xdot(k) = F[0]."""
+def explicit_rk(A, b) -> Callable:
+    """The step of the explicit Runge-Kutta tableau (A, b); stage 1 is xdot(k) = F[0]. Its
+    stage times c are the method's ``offsets``."""
     def step(f, x, F, T, U):
         K = [F[0]]
         for i in range(1, len(b)):
@@ -125,31 +126,28 @@ def _rtpc233(f, x, F, T, U):
     return x + T / 4 * (F[0] + 3 * np.asarray(f(x_two_thirds, U[1])))
 
 
+def runge_kutta(name: str, c, A, b) -> RealTimeMethod:
+    """The method of the tableau (c, A, b), its inputs sampled at the stage times c."""
+    return RealTimeMethod(name, len(b), 1, tuple(c), explicit_rk(A, b), DESCRIPTIONS[name])
+
+
 # Classical RK4 as a tableau: complex-safe, so the dynamic-error analysis reads it too.
 RK4 = ((0, 0.5, 0.5, 1.0), ((), (0.5,), (0.0, 0.5), (0.0, 0.0, 1.0)),
        (1 / 6, 1 / 3, 1 / 3, 1 / 6))
 # ``rk4`` with the input held at u(kT), the stepper of engine/steppers.py, as the same data.
-RK4_HELD = RealTimeMethod("rk4", 4, 1, (0.0,) * 4, explicit_rk(*RK4),
+RK4_HELD = RealTimeMethod("rk4", 4, 1, (0.0,) * 4, explicit_rk(*RK4[1:]),
                           "classical RK4, input held at u(kT) over the step")
 
 
 METHODS: dict[str, RealTimeMethod] = {m.name: m for m in (
-    RealTimeMethod("rtrk-2", 2, 1, (0.0, 0.5),
-                   explicit_rk((0, 0.5), ((), (0.5,)), (0.0, 1.0)),
-                   DESCRIPTIONS["rtrk-2"]),
-    RealTimeMethod("rtrk-3", 3, 1, (0.0, 1 / 3, 2 / 3),
-                   explicit_rk((0, 1 / 3, 2 / 3), ((), (1 / 3,), (0.0, 2 / 3)),
-                               (0.25, 0.0, 0.75)),
-                   DESCRIPTIONS["rtrk-3"]),
-    RealTimeMethod("rtrk-4", 4, 1, (0.0, 0.25, 0.5, 0.75),
-                   explicit_rk((0, 0.25, 0.5, 0.75),
-                               ((), (0.25,), (0.0, 0.5), (0.0, 0.25, 0.5)),
-                               (0.0, 2 / 3, -1 / 3, 2 / 3)),
-                   DESCRIPTIONS["rtrk-4"]),
+    runge_kutta("rtrk-2", (0, 0.5), ((), (0.5,)), (0.0, 1.0)),
+    runge_kutta("rtrk-3", (0, 1 / 3, 2 / 3), ((), (1 / 3,), (0.0, 2 / 3)), (0.25, 0.0, 0.75)),
+    runge_kutta("rtrk-4", (0, 0.25, 0.5, 0.75), ((), (0.25,), (0.0, 0.5), (0.0, 0.25, 0.5)),
+                (0.0, 2 / 3, -1 / 3, 2 / 3)),
     RealTimeMethod("rtpc-2", 2, 2, (0.5,), _rtpc2, DESCRIPTIONS["rtpc-2"]),
     RealTimeMethod("rtam-4", 2, 4, (0.5,), _rtam4, DESCRIPTIONS["rtam-4"]),
     RealTimeMethod("rtpc-233", 3, 2, (1 / 3, 2 / 3), _rtpc233, DESCRIPTIONS["rtpc-233"]),
-    RealTimeMethod("rk4-stage-u", 4, 1, RK4[0], explicit_rk(*RK4), DESCRIPTIONS["rk4-stage-u"]),
+    runge_kutta("rk4-stage-u", *RK4),
 )}
 
 
