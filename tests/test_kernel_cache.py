@@ -223,3 +223,50 @@ def test_aircraft12_trim_is_remembered_exactly(isolated):
 
     assert memo.remembered(aircraft12.solve_trim) == aircraft12.solve_trim()
     assert list((isolated / "cache" / "values").glob("solve_trim-*.json"))
+
+
+def test_the_cache_directory_and_switch_follow_the_environment(monkeypatch, tmp_path):
+    monkeypatch.setenv("ARSO_BENCH_CACHE_DIR", str(tmp_path / "own"))
+    monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path / "xdg"))
+    monkeypatch.setenv("HOME", str(tmp_path / "home"))
+    assert memo.directory() == tmp_path / "own"
+    monkeypatch.setenv("ARSO_BENCH_CACHE_DIR", "")  # empty is unset
+    assert memo.directory() == tmp_path / "xdg" / "arso-bench"
+    monkeypatch.delenv("XDG_CACHE_HOME")
+    assert memo.directory() == tmp_path / "home" / ".cache" / "arso-bench"
+    for value, on in (("0", False), ("1", True), ("", True), ("no", True)):
+        monkeypatch.setenv("ARSO_BENCH_CACHE", value)
+        assert memo.enabled() is on
+    monkeypatch.delenv("ARSO_BENCH_CACHE")
+    assert memo.enabled()
+
+
+def test_an_atomic_write_leaves_the_whole_text_or_none(tmp_path, monkeypatch):
+    path = tmp_path / "deep" / "er" / "file.txt"
+    memo.write_atomically(path, "first")
+    memo.write_atomically(path, "second")
+    assert path.read_text() == "second" and list(path.parent.iterdir()) == [path]
+
+    def fail(src, dst):
+        raise OSError("disk full")
+    monkeypatch.setattr(memo.os, "replace", fail)
+    with pytest.raises(OSError, match="disk full"):
+        memo.write_atomically(path, "third")
+    assert path.read_text() == "second" and list(path.parent.iterdir()) == [path]
+
+
+def test_a_foreign_remembered_value_is_computed_again_and_an_uncacheable_one_never_kept(
+        isolated):
+    values = isolated / "cache" / "values"
+    assert memo.remembered(solve) == (SCALE * 0.1, SCALE / 3.0)
+    (path,) = values.glob("solve-*.json")
+    for foreign in ('{"a": 1.0}', '[1, 2]', '["x", "y"]', '9.0'):
+        path.write_text(foreign)
+        assert memo.remembered(solve) == (SCALE * 0.1, SCALE / 3.0)
+        assert path.read_text() == json.dumps([SCALE * 0.1, SCALE / 3.0])
+    opaque = object()
+
+    def reads_opaque():
+        return (1.0 if opaque else 0.0,)
+    assert memo.remembered(reads_opaque) == (1.0,)
+    assert not list(values.glob("reads_opaque-*"))
