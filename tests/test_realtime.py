@@ -1,4 +1,5 @@
 """The real-time classics: their orders, their real-time property, their runs on a problem."""
+import dataclasses
 from fractions import Fraction as Fr
 
 import numpy as np
@@ -183,7 +184,11 @@ def test_real_time_methods_use_only_inputs_available_in_time():
         "rtrk-2": 2, "rtrk-3": 3, "rtrk-4": 4, "rtpc-2": 2, "rtam-4": 2, "rtpc-233": 3,
         "rk4-stage-u": 4}
     assert all(get_operator(n).evals_per_step == m.evals for n, m in METHODS.items())
-    assert RK4_HELD.evals == get_operator("rk4").evals_per_step == 4
+    assert RK4_HELD.evals == get_operator("rk4").evals_per_step == 4 and RK4_HELD.memory == 1
+    # A Runge-Kutta method's first stage is xdot(k), at t_k: its first offset is 0.
+    assert all(METHODS[n].offsets[0] == 0 for n in ("rtrk-2", "rtrk-3", "rtrk-4", "rk4-stage-u"))
+    with pytest.raises(dataclasses.FrozenInstanceError):  # shared tables: read-only
+        METHODS["rtrk-2"].evals = 1
     # The history each step reads: one derivative for Runge-Kutta, the predictors' for the rest.
     assert {n: m.memory for n, m in METHODS.items()} == {
         "rtrk-2": 1, "rtrk-3": 1, "rtrk-4": 1, "rtpc-2": 2, "rtam-4": 4, "rtpc-233": 2,
