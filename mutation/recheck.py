@@ -6,7 +6,8 @@
 
 Each survivor's diff (except those of operators the config now excludes) is applied in a scratch copy of the tracked files, the config's test
 command runs there, and the outcome is printed: killed (a test now fails), survived, or
-timeout (still running after three times the config's timeout).
+timeout (still running after three times the config's timeout); or stale, if the code it
+mutated has changed since the session was made (run the module's session anew).
 """
 import json
 import os
@@ -57,6 +58,11 @@ for line in dump.splitlines():
         continue
     with tempfile.TemporaryDirectory() as scratch:
         subprocess.run(["cp", "--parents", "-t", scratch, *files], cwd=repo, check=True)
+        applied = subprocess.run(["patch", "-s", "-p1", "--dry-run"], cwd=scratch,
+                                 input=at_end(result["diff"]), text=True, capture_output=True)
+        if applied.returncode != 0:  # the code there has changed since the session was made
+            print(f"stale    {m['operator_name']} #{m['occurrence']} line {m['start_pos'][0]}")
+            continue
         subprocess.run(["patch", "-s", "-p1"], cwd=scratch, input=at_end(result["diff"]),
                        text=True, check=True)
         try:
