@@ -151,8 +151,9 @@ def test_default_box_and_start_and_three_costs_only():
     assert not o.vector_rule  # the score rule unless asked
     with pytest.raises(ValueError, match="costs"):
         aircraft6(costs=(1, 2, 3, 4))
-    with pytest.raises(ValueError, match="costs"):
-        aircraft6(costs=(1, 3, 2))
+    for costs in ((1, 3, 2), (1, 2), (0, 1, 1), (2, 2, 3), (0, 0, 0)):
+        with pytest.raises(ValueError, match=r"^costs must be 3 integers 1 = value"):
+            aircraft6(costs=costs)
     assert aircraft6(costs=(1, 1, 1)).costs == (1, 1, 1)  # equal rates are allowed
     assert aircraft6(costs=(1, 2, 2)).costs == (1, 2, 2)
     with pytest.raises(TypeError):
@@ -162,6 +163,7 @@ def test_default_box_and_start_and_three_costs_only():
 @pytest.mark.parametrize("kwargs, message", [
     ({"N": 0}, "n_params"), ({"N": 1.0}, "n_params"), ({"budget": 0}, "budget"),
     ({"budget": 10.0}, "budget"), ({"bounds": [(-1.0, 1.0), (2.0, 2.0)]}, "bounds"),
+    ({"bounds": [(-1.0, 1.0), (2.0, 1.0)]}, "bounds"),
     ({"bounds": [(-1.0, 1.0), (-np.inf, 2.0)]}, "bounds"), ({"start": (np.nan, 0.0)}, "start")])
 def test_the_objective_refuses_what_it_cannot_measure(kwargs, message):
     with pytest.raises(ValueError, match=message):
@@ -215,5 +217,57 @@ def test_only_the_best_and_the_recent_are_evaluated_whatever_their_bytes():
 def test_a_family_for_another_n_is_refused():
     from arso_bench.family import get_family
 
-    with pytest.raises(ValueError, match="family"):
-        aircraft6(N=2, family=get_family("free", 3))
+    for N, family_N in ((2, 3), (3, 2)):
+        with pytest.raises(ValueError, match="family"):
+            aircraft6(N=N, family=get_family("free", family_N))
+
+
+def test_parameters_of_another_length_are_refused():
+    o = aircraft6(N=2)
+    for theta in ((1.0,), (1.0, 0.0, 0.0)):
+        for ask in (o.vector, o.score, o.score_and_gradient, o.was_evaluated):
+            with pytest.raises(ValueError, match="expected 2 parameters, got"):
+                ask(theta)
+    assert o.evaluations == 0
+
+
+def test_a_batch_whose_stop_comes_before_the_budget_returns_its_rows():
+    o = Objective(get_problem("oscillator"), 2, budget=5)
+    rows = [(1.0 + 0.01 * k, -0.01 * k) for k in range(10)]
+    J = o.batch(rows, stop=lambda J: np.arange(len(J)) == 2)  # the third trial stops it
+    assert J.shape == (3, 2) and o.evaluations == 3 and not o.exhausted
+
+
+def test_a_batch_with_nothing_left_is_refused_and_records_nothing():
+    o = Objective(get_problem("oscillator"), 2, budget=1)
+    o.vector((1.0, 0.0))
+    trace = list(o.trace)
+    with pytest.raises(BudgetExhausted):
+        o.batch([(1.1, 0.0), (1.2, 0.0)])
+    assert o.evaluations == 1 and o.trace == trace and not o.was_evaluated((1.1, 0.0))
+
+
+def test_derivatives_at_two_points_are_two_evaluations_in_either_order():
+    a, b = np.array([1.3, -0.3]), np.array([1.2, -0.2])
+    assert a.tobytes() != b.tobytes()
+    for first, second in ((a, b), (b, a)):
+        o = aircraft6()
+        s1, g1 = o.score_and_gradient(first)
+        s2, g2 = o.score_and_gradient(second)
+        assert o.evaluations == 4 and o.gradient_evaluations == 2
+        assert s1 != s2 and not np.array_equal(g1, g2)
+
+
+def test_a_repeated_derivative_is_neither_charged_nor_counted():
+    o = aircraft6()
+    first = o.score_gradient_hessian((1.3, -0.3))
+    again = o.score_gradient_hessian((1.3, -0.3))
+    assert o.evaluations == COUNTED_COSTS(2)[2] and o.gradient_evaluations == 1
+    assert all(np.array_equal(x, y) for x, y in zip(first, again))
+
+
+def test_a_value_after_a_derivative_at_an_aborted_trial_is_charged():
+    o = aircraft6()
+    o.score_and_gradient(ABORTED)  # +inf: charged one value, no derivative computed
+    assert o.evaluations == 1
+    assert np.isinf(o.vector(ABORTED)).all() and o.evaluations == 2
