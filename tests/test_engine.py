@@ -6,8 +6,8 @@ import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 
-from arso_bench import (OPERATORS, Problem, adams_bashforth, get_problem, performance_index,
-                        reference, simulate)
+from arso_bench import (OPERATORS, Problem, State, adams_bashforth, get_problem,
+                        performance_index, reference, simulate)
 from arso_bench.engine.naive import naive_J
 from arso_bench.engine.simulation import grid
 from arso_bench.engine.symbolic import J_function
@@ -192,3 +192,24 @@ def test_kernels_are_cached_under_their_digest_or_without_one_built_in_memory(tm
     assert not k.cached and k.key is None
     np.testing.assert_allclose(performance_index(spring, [1.5, -0.5]), naive_J(spring, [1.5, -0.5]),
                                rtol=1e-12)
+
+
+def _pendulum(x, u):
+    return (x[1], -np.sin(x[0]) - 0.2 * x[1] + np.exp(-x[0] * x[0]) * u[0])
+
+
+def test_symbolic_path_takes_numpy_ufuncs_silently_and_scores_as_the_index():
+    from arso_bench.engine.symbolic import score_gradient, score_hessian
+    from arso_bench.index import score
+
+    p = Problem("pendulum", (State("a"), State("w")), _pendulum, lambda t: (np.sin(t),),
+                x0=(0.5, 0.0), T=0.25, horizon=5.0)
+    lam, scale = np.array([1.4, -0.4]), np.array([0.03, 0.7])
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # numpy on SX must not take casadi's legacy path
+        J = np.array(J_function(p, 2)(lam)).ravel()
+        s_grad = float(score_gradient(p, 2, scale)(lam)[0])
+        s_hess = float(score_hessian(p, 2, scale)(lam)[0])
+    np.testing.assert_allclose(J, performance_index(p, lam), rtol=1e-10)
+    assert s_grad == pytest.approx(score(performance_index(p, lam), scale), rel=1e-10)
+    assert s_hess == pytest.approx(s_grad, rel=1e-14)
