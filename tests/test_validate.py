@@ -107,3 +107,122 @@ def test_cli_refuses_in_one_line_without_a_traceback(outside, command):
     assert done.returncode == 2 and "Traceback" not in done.stderr
     assert lines[-1].startswith("arso-bench: error: ") and "is unavailable: vdp: " in lines[-1]
     assert done.stdout == ""
+
+
+def _curved(x, u):
+    return (x[0] * x[0] * x[1], np.sin(x[1]) + 0.0 * u[0])
+
+
+def test_differences_central_and_one_sided_are_of_the_rhs_in_x():
+    x, u = np.array([1.5, -0.7]), np.array([0.0])
+    exact = np.array([[2 * 1.5 * -0.7, 1.5 ** 2], [0.0, np.cos(-0.7)]])
+    D = V._differences(_curved, x, u)
+    assert D.shape == (3, 2, 2)
+    np.testing.assert_allclose(D[0], exact, rtol=1e-9, atol=1e-10)  # central: O(h^2)
+    # One-sided: O(h), the forward above and the backward below by h/2 f'' (d2/dx0^2 of
+    # x0^2 x1 is 2 x1 = -1.4, with h = 6e-6 * 1.5).
+    h = 6e-6 * 1.5
+    assert D[1, 0, 0] - exact[0, 0] == pytest.approx(h / 2 * -1.4, rel=1e-3)
+    assert D[2, 0, 0] - exact[0, 0] == pytest.approx(-h / 2 * -1.4, rel=1e-3)
+
+
+def _pair(rhs, x0=(0.1, 0.5)):
+    p = Problem("pair", (State("a"), State("b")), rhs, lambda t: (0.0,), x0, T=0.1,
+                horizon=1.0)
+    x, u = np.array([x0]), np.array([[0.0]])
+    F = np.array([V._call(rhs, x[0], u[0])])
+    return p, x, u, F
+
+
+def _steep(x, u):
+    return (np.exp(20.0 * x[0]), 1e-3 * x[1] + 0.0 * u[0])
+
+
+def test_a_correct_jacobian_of_a_curved_rhs_passes_on_central_differences():
+    # exp(20 a): the one-sided differences are off by 10 h = 6e-5 of the entry, three times
+    # their JACOBIAN_RTOL tolerance; only the central one is accurate enough to pass.
+    p, X, U, F = _pair(_steep)
+    A = np.array([[[20.0 * np.exp(2.0), 0.0], [0.0, 1e-3]]])
+    assert V._jacobian_error(p, X, U, F, A).max() <= 1.0
+
+
+def test_a_jacobian_error_in_a_small_row_beside_a_large_one_is_flagged():
+    # Row b is 1e-3, row a about 1.5e2: the tolerance of an entry is its own row's, so a
+    # 1 % error in d b'/d b is caught, and a 1e-7 error of it is not.
+    p, X, U, F = _pair(_steep)
+    A = np.array([[[20.0 * np.exp(2.0), 0.0], [0.0, 1e-3]]])
+    for factor, flagged in ((1.01, True), (1 + 1e-7, False)):
+        B = A.copy()
+        B[0, 1, 1] *= factor
+        e = V._jacobian_error(p, X, U, F, B)
+        assert (e.max() > 1.0) == flagged and (e[0, 1, 1] == e.max()) == flagged
+
+
+def test_the_symbolic_path_passes_a_jacobian_error_up_to_one_and_refuses_above(monkeypatch):
+    p = get_problem("oscillator")
+    for e, symbolic in ((1.0, True), (1.5, False)):
+        p._cache.pop("validation", None)
+        monkeypatch.setattr(V, "_jacobian_error",
+                            lambda problem, X, U, F, A, e=e: np.full(A.shape, e))
+        v = V.validate(p)
+        assert v.symbolic == symbolic and v.jacobian_error == e
+        assert ("differs from central differences" in v.reason) == (not symbolic)
+
+
+def test_relative_differences_count_agreeing_infinities_as_equal():
+    a, b = np.array([np.inf, 2.0, 1.0, 0.0, np.nan]), np.array([np.inf, 1.0, 1.0, 0.0, 1.0])
+    assert V._relative(a, b).tolist() == [0.0, 1.0, 0.0, 0.0, np.inf]
+
+
+def test_the_check_points_are_the_reference_samples_it_names():
+    p = get_problem("oscillator")
+    X, U, F, t = V._points(p)
+    k = np.unique(np.linspace(0, p.M - 1, V.POINTS).round().astype(int))
+    assert t == tuple(k * p.T) and len(t) == V.POINTS and t[0] == 0.0
+    np.testing.assert_array_equal(X, p._cache["grid"].ref[k])
+    with pytest.raises(AttributeError):  # a validation is read-only
+        V.validate(p).symbolic = False
+
+
+def _batch_differs(x, u):
+    return (x[1], -np.sum(x[0]) + 0.0 * u[0])  # on arrays, the sum over the batch
+
+
+def _batch_extra(x, u):
+    out = (x[1], -x[0] + 0.0 * u[0])
+    return out + (x[0],) if isinstance(x[0], np.ndarray) else out  # extra on arrays only
+
+
+@pytest.mark.parametrize("rhs", [_batch_differs, _batch_extra])
+def test_a_batched_rhs_that_differs_from_its_points_is_not_batched(rhs):
+    p = Problem("batch", (State("y"), State("v")), rhs, lambda t: (0.0,), (1.0, 0.0), T=0.1,
+                horizon=1.0)
+    v = V.validate(p)
+    assert not v.batched and "differs from rhs on each point" in v.reason
+    assert v.symbolic
+
+
+def test_an_rhs_with_another_number_of_outputs_on_symbols_is_refused_not_a_crash():
+    def rhs(x, u):  # np.ndim of a CasADi symbol is 2, of a float 0
+        out = (x[1], -x[0] + 0.0 * u[0])
+        return out + (x[0],) if np.ndim(x[0]) else out
+
+    p = Problem("extra", (State("y"), State("v")), rhs, lambda t: (0.0,), (1.0, 0.0), T=0.1,
+                horizon=1.0)
+    v = V.validate(p)
+    assert not v.symbolic and "traced on CasADi symbols returns 3 values for 2 states" in v.reason
+
+
+def test_an_rhs_numba_cannot_compile_is_refused_in_one_line():
+    def rhs(x, u):
+        return (x[1], -float(str(x[0])))  # numba has no str of a float
+
+    p = Problem("nostr", (State("y"), State("v")), rhs, lambda t: (0.0,), (1.0, 0.0), T=0.1,
+                horizon=1.0)
+    with pytest.raises(ProblemError, match=r"^nostr: rhs does not compile with numba \("):
+        V.check_compiled(p)
+
+
+def test_an_error_is_named_by_its_first_line_without_casadis_source_location():
+    assert V._first_line(RuntimeError("../casadi/core/sx.cpp:42: first\nsecond")) == "first"
+    assert V._first_line(RuntimeError("")) == ""

@@ -182,6 +182,10 @@ def _symbolic(problem, X, U, F, t) -> tuple[bool, str, float, float]:
         return False, (f"rhs cannot be traced on CasADi symbols ({type(exc).__name__}: "
                        f"{_first_line(exc)}), so exact gradients and the linearisation are "
                        "unavailable"), 0.0, float("nan")
+    if xdot.numel() != n:
+        return False, (f"rhs traced on CasADi symbols returns {xdot.numel()} values for {n} "
+                       "states, so exact gradients and the linearisation are unavailable"), \
+            0.0, float("nan")
     f = ca.Function("f", [x, u], [xdot, ca.jacobian(xdot, x)])
     S, A = zip(*(f(xp, up) for xp, up in zip(X, U)))
     S = np.array([np.asarray(s, dtype=float).reshape(-1) for s in S])
