@@ -126,7 +126,7 @@ def test_differences_central_and_one_sided_are_of_the_rhs_in_x():
     assert D[2, 0, 0] - exact[0, 0] == pytest.approx(-h / 2 * -1.4, rel=1e-3)
 
 
-def _pair(rhs, x0=(0.1, 0.5)):
+def _pair(rhs, x0=(0.001, 0.5)):
     p = Problem("pair", (State("a"), State("b")), rhs, lambda t: (0.0,), x0, T=0.1,
                 horizon=1.0)
     x, u = np.array([x0]), np.array([[0.0]])
@@ -135,27 +135,30 @@ def _pair(rhs, x0=(0.1, 0.5)):
 
 
 def _steep(x, u):
-    return (np.exp(20.0 * x[0]), 1e-3 * x[1] + 0.0 * u[0])
+    return (np.exp(1000.0 * x[0]), 1e-3 * (x[0] + x[1]) + 0.0 * u[0])
+
+
+STEEP_JACOBIAN = np.array([[[1000.0 * np.e, 0.0], [1e-3, 1e-3]]])  # at a = 0.001
 
 
 def test_a_correct_jacobian_of_a_curved_rhs_passes_on_central_differences():
-    # exp(20 a): the one-sided differences are off by 10 h = 6e-5 of the entry, three times
-    # their JACOBIAN_RTOL tolerance; only the central one is accurate enough to pass.
+    # exp(1000 a): the one-sided differences are off by 500 h = 3e-3 of the entry, above
+    # even their ONE_SIDED_RTOL; the central one (O(h^2), 6e-6) passes within JACOBIAN_RTOL.
     p, X, U, F = _pair(_steep)
-    A = np.array([[[20.0 * np.exp(2.0), 0.0], [0.0, 1e-3]]])
-    assert V._jacobian_error(p, X, U, F, A).max() <= 1.0
+    assert V._jacobian_error(p, X, U, F, STEEP_JACOBIAN).max() <= 1.0
+    D = V._differences(_steep, X[0], U[0])
+    assert np.abs(D[1:, 0, 0] / D[0, 0, 0] - 1).min() > 2e-3
 
 
 def test_a_jacobian_error_in_a_small_row_beside_a_large_one_is_flagged():
-    # Row b is 1e-3, row a about 1.5e2: the tolerance of an entry is its own row's, so a
-    # 1 % error in d b'/d b is caught, and a 1e-7 error of it is not.
+    # Row b is 1e-3, row a about 2.7e3: the tolerance of an entry is its own row's, so a
+    # 1 % error in d b'/d a is caught, and a 1e-7 error of it is not.
     p, X, U, F = _pair(_steep)
-    A = np.array([[[20.0 * np.exp(2.0), 0.0], [0.0, 1e-3]]])
     for factor, flagged in ((1.01, True), (1 + 1e-7, False)):
-        B = A.copy()
-        B[0, 1, 1] *= factor
+        B = STEEP_JACOBIAN.copy()
+        B[0, 1, 0] *= factor
         e = V._jacobian_error(p, X, U, F, B)
-        assert (e.max() > 1.0) == flagged and (e[0, 1, 1] == e.max()) == flagged
+        assert (e.max() > 1.0) == flagged and (e[0, 1, 0] == e.max()) == flagged
 
 
 def test_the_symbolic_path_passes_a_jacobian_error_up_to_one_and_refuses_above(monkeypatch):
