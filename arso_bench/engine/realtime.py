@@ -165,9 +165,8 @@ def trajectory(problem: Problem, method: RealTimeMethod) -> np.ndarray | None:
     g = grid(problem)
     f, T = g.kernels.rhs, problem.T
     U = stage_inputs(problem, method.offsets)
-    u_grid = np.vstack([g.U, problem.sample_control(np.array([problem.M * T]))])
     x = g.x0.copy()
-    F = [np.asarray(f(x, u_grid[0]), dtype=float)] * method.memory
+    F = [np.asarray(f(x, g.U[0]), dtype=float)] * method.memory
     X = [x]
     with np.errstate(all="ignore"):
         for k in range(problem.M):
@@ -175,7 +174,8 @@ def trajectory(problem: Problem, method: RealTimeMethod) -> np.ndarray | None:
             if not inside(x, g.lo, g.hi):
                 return None
             X.append(x)
-            F = [np.asarray(f(x, u_grid[k + 1]), dtype=float)] + F[:-1]
+            if k + 1 < problem.M:  # xdot(M) would serve no step
+                F = [np.asarray(f(x, g.U[k + 1]), dtype=float)] + F[:-1]
     return np.array(X)
 
 
