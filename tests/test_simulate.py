@@ -8,7 +8,7 @@ import pytest
 
 from arso_bench import Problem, reference, simulate
 from arso_bench.engine.reference import rk4_reference
-from arso_bench.engine.trajectory import run
+from arso_bench.engine.trajectory import _period, run
 from arso_bench.lookup import get_problem
 from arso_bench.problem import ProblemError
 
@@ -52,6 +52,36 @@ def test_input_shorter_than_horizon_or_of_wrong_width_is_refused():
         run(p, AB2, U=np.zeros((10, 1)), horizon=30.0)
     with pytest.raises(ProblemError, match="2 columns for 1 inputs"):
         run(p, AB2, U=np.zeros((60, 2)))
+
+
+@pytest.mark.parametrize("T", [0.1, 0.5, 0.03])
+def test_a_time_belongs_to_its_period_and_just_below_a_grid_point_to_the_one_before(T):
+    for j in range(1, 60):
+        t = j * T  # in floats, j * T / T may fall just below j
+        assert _period(t, T) == j and _period(t + 0.5 * T, T) == j
+        assert _period(np.nextafter(t, -np.inf), T) == j - 1  # the reference's "just before"
+        assert _period(t - 0.3 * T, T) == j - 1 and _period(t - 1e-12 * T, T) == j
+    assert _period(0.0, T) == 0
+
+
+def test_an_aborted_run_says_when_and_scores_inf():
+    p = get_problem("oscillator")
+    tr = run(p, (6.0, -3.0))  # far outside the stable set
+    bad = ~np.isfinite(tr.x).all(axis=1)
+    assert bad.any() and tr.aborted_at == tr.t[np.argmax(bad)] > 0
+    assert np.isfinite(tr.x[:np.argmax(bad)]).all()
+    assert np.array_equal(tr.J, [np.inf, np.inf])
+    assert run(p, AB2).aborted_at is None
+
+
+def test_run_refuses_several_candidates_and_inputs_that_are_empty_or_not_finite():
+    p = get_problem("oscillator")
+    with pytest.raises(ValueError, match="one candidate"):
+        run(p, [AB2, AB2])
+    for U in (np.zeros((0, 1)), np.full((60, 1), np.nan), np.full((60, 1), np.inf)):
+        with pytest.raises(ProblemError, match="the input must be finite, one row or more"):
+            run(p, AB2, U=U)
+    assert run(p, AB2, U=np.zeros((p.M + 5, 1))).problem.M == p.M + 5  # horizon from U
 
 
 def _cli(*args):

@@ -62,12 +62,13 @@ def with_input(problem: Problem, horizon: float | None = None, U=None) -> Proble
     control or by the samples U (M, r) held over each period."""
     T = problem.T
     if U is not None:
-        U = np.array(U, dtype=float).reshape(len(U), -1)
+        U = np.array(U, dtype=float)
+        if U.ndim == 0 or len(U) < 1 or not np.isfinite(U).all():
+            raise ProblemError(f"{problem.name}: the input must be finite, one row or more")
+        U = U.reshape(len(U), -1)
         if U.shape[1] != problem.r:
             raise ProblemError(f"{problem.name}: the input has {U.shape[1]} columns for "
                                f"{problem.r} inputs ({', '.join(problem.inputs)})")
-        if len(U) < 1 or not np.isfinite(U).all():
-            raise ProblemError(f"{problem.name}: the input must be finite, one row or more")
         if horizon is None:
             horizon = len(U) * T
         if round(horizon / T) > len(U):
