@@ -12,7 +12,8 @@ import time
 import numpy as np
 import pytest
 
-from arso_bench import Objective, ProblemError, get_optimizer, get_problem, optimize
+from arso_bench import (Objective, ProblemError, get_optimizer, get_problem, optimize,
+                        performance_index)
 from arso_bench.objective import COUNTED_COSTS, BudgetExhausted, DerivativeError
 
 # A point of aircraft6 outside the stable set, where the symbolic path (which has no abort
@@ -236,6 +237,13 @@ def test_a_batch_whose_stop_comes_before_the_budget_returns_its_rows():
     rows = [(1.0 + 0.01 * k, -0.01 * k) for k in range(10)]
     J = o.batch(rows, stop=lambda J: np.arange(len(J)) == 2)  # the third trial stops it
     assert J.shape == (3, 2) and o.evaluations == 3 and not o.exhausted
+
+
+def test_a_batch_of_one_is_the_value_of_one():
+    o, p = Objective(get_problem("oscillator"), 2, budget=3), get_problem("oscillator")
+    J = o.batch([(1.1, -0.1)])
+    assert J.shape == (1, 2) and o.evaluations == 1
+    np.testing.assert_array_equal(J[0], performance_index(p, np.array([1.1, -0.1])))
 
 
 def test_a_batch_with_nothing_left_is_refused_and_records_nothing():
