@@ -5,9 +5,12 @@ that changes with an identity rather than a value would only cost a compile. Bot
 """
 import math
 
+from math import cos as math_cos
+
 import numba
 import numpy as np
 import pytest
+from numpy import sin as np_sin
 
 from arso_bench.engine.digest import Uncacheable, digest
 
@@ -24,6 +27,14 @@ def uses_sin(x):
 
 def uses_cos(x):
     return math.cos(x)
+
+
+def in_generator(x):
+    return sum(OFFSET * v for v in x)  # OFFSET is read by the generator's own code
+
+
+def uses_imported(x):
+    return np_sin(x) + math_cos(x)
 
 
 def calls_helper(x):
@@ -71,9 +82,11 @@ def test_a_digest_is_of_all_its_objects_in_order():
 
 def test_a_function_is_digested_with_everything_it_reads(monkeypatch):
     assert digest(uses_sin) != digest(uses_cos)  # library functions by name
-    before = digest(uses_offset), digest(calls_helper)
-    monkeypatch.setattr(f"{__name__}.OFFSET", 2.0)  # a global, also one read by a callee
+    before = digest(uses_offset), digest(calls_helper), digest(in_generator)
+    imported = digest(uses_imported)  # library functions imported by name, named
+    monkeypatch.setattr(f"{__name__}.OFFSET", 2.0)  # a global, read by a callee or a genexpr
     assert digest(uses_offset) != before[0] and digest(calls_helper) != before[1]
+    assert digest(in_generator) != before[2] and digest(uses_imported) == imported
     assert digest(closure(2.0)) != digest(closure(3.0))  # closure cells
     assert digest(_defaulted(1.0)) != digest(_defaulted(2.0))  # defaults
     keyword = digest(with_keyword)
@@ -105,6 +118,9 @@ def test_a_module_contributes_only_what_the_code_names():
     assert digest(reads_K(model(1.0, 1.0))) != digest(reads_K(model(2.0, 1.0)))
     assert digest(reads_K(model(1.0, 1.0))) == digest(reads_K(model(1.0, 9.0)))
     assert digest(np) == digest(np)  # a versioned library is named, not walked
+    lib1, lib2 = types.ModuleType("numpy.extra"), types.ModuleType("numpy.extra")
+    lib1.K, lib2.K = 1.0, 2.0
+    assert digest(reads_K(lib1)) == digest(reads_K(lib2))
 
 
 def test_a_dispatcher_is_digested_with_its_options_and_function():
@@ -118,7 +134,11 @@ def test_what_it_cannot_represent_is_refused():
     class Opaque:
         pass
 
-    for value in (Opaque(), {1: 2}, {1, 2}, object()):
+    class Gain:
+        def __call__(self, x):
+            return 2.0 * x
+
+    for value in (Opaque(), Gain(), {1: 2}, {1, 2}, object()):
         with pytest.raises(Uncacheable, match="cannot digest a"):
             digest(value)
     with pytest.raises(Uncacheable):

@@ -8,7 +8,7 @@ import pytest
 
 from arso_bench import Problem, reference, simulate
 from arso_bench.engine.reference import rk4_reference
-from arso_bench.engine.trajectory import _period, run
+from arso_bench.engine.trajectory import _period, run, with_input
 from arso_bench.lookup import get_problem
 from arso_bench.problem import ProblemError
 
@@ -61,6 +61,7 @@ def test_a_time_belongs_to_its_period_and_just_below_a_grid_point_to_the_one_bef
         assert _period(t, T) == j and _period(t + 0.5 * T, T) == j
         assert _period(np.nextafter(t, -np.inf), T) == j - 1  # the reference's "just before"
         assert _period(t - 0.3 * T, T) == j - 1 and _period(t - 1e-12 * T, T) == j
+        assert _period(t - 1e-8 * T, T) == j - 1  # outside the rounding allowance, 1e-9 T
     assert _period(0.0, T) == 0
 
 
@@ -82,6 +83,26 @@ def test_run_refuses_several_candidates_and_inputs_that_are_empty_or_not_finite(
         with pytest.raises(ProblemError, match="the input must be finite, one row or more"):
             run(p, AB2, U=U)
     assert run(p, AB2, U=np.zeros((p.M + 5, 1))).problem.M == p.M + 5  # horizon from U
+
+
+def test_input_samples_of_any_count_and_shape_and_the_last_held_beyond_them():
+    p = get_problem("oscillator")
+    assert run(p, AB2, U=[[0.5]]).problem.M == 1  # one sample: one period
+    one_d = run(p, AB2, U=np.full(p.M, 0.7))  # r = 1: a flat list of samples
+    np.testing.assert_array_equal(one_d.x, run(p, AB2, U=np.full((p.M, 1), 0.7)).x)
+    for U, message in ((0.7, "one row or more"), (np.zeros((60, 0)), "0 columns for 1")):
+        with pytest.raises(ProblemError, match=message):
+            run(p, AB2, U=U)
+    # 10 samples cover 10 periods: a horizon of 11 is refused, 10 and 4 are not.
+    U = np.arange(10.0)[:, None]
+    with pytest.raises(ProblemError, match="10 input samples cover 5 s, less than the horizon 5.5"):
+        run(p, AB2, U=U, horizon=5.5)
+    assert run(p, AB2, U=U, horizon=5.0).problem.M == 10
+    assert run(p, AB2, U=U, horizon=2.0).problem.M == 4
+    control = with_input(p, U=U).control
+    assert [control(t)[0] for t in (0.0, 0.49, 0.5, 4.5, 5.0, 6.3)] == [0, 0, 1, 9, 9, 9]
+    with pytest.raises(AttributeError):  # a trajectory is read-only
+        run(p, AB2).lambdas = (1.0,)
 
 
 def _cli(*args):
