@@ -63,6 +63,13 @@ def test_forward_difference_is_explicit_euler():
     np.testing.assert_array_equal(simulate(p, [1.0]), np.array(X))
 
 
+@pytest.mark.parametrize("N", [1, 3, 4])
+def test_the_naive_loop_agrees_with_the_kernel_at_every_history_length(N):
+    p = get_problem("aircraft6")
+    lam = np.array(adams_bashforth(N))
+    np.testing.assert_allclose(naive_J(p, lam), performance_index(p, lam), rtol=1e-10, atol=0)
+
+
 @pytest.mark.parametrize("name", ["oscillator", "aircraft6"])
 def test_three_paths_agree(name):
     p = get_problem(name)

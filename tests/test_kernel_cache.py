@@ -270,3 +270,11 @@ def test_a_foreign_remembered_value_is_computed_again_and_an_uncacheable_one_nev
         return (1.0 if opaque else 0.0,)
     assert memo.remembered(reads_opaque) == (1.0,)
     assert not list(values.glob("reads_opaque-*"))
+
+
+def test_an_unwritable_cache_directory_costs_time_not_the_value(tmp_path, monkeypatch):
+    blocker = tmp_path / "a-file"
+    blocker.write_text("")
+    monkeypatch.setenv("ARSO_BENCH_CACHE_DIR", str(blocker / "cache"))  # under a file
+    monkeypatch.delenv("ARSO_BENCH_CACHE", raising=False)
+    assert memo.remembered(solve) == (SCALE * 0.1, SCALE / 3.0)

@@ -113,3 +113,43 @@ def test_reference_refuses_a_run_below_its_lower_bound_and_keeps_one_at_rest_on_
         p = Problem("rest", (State("a", bound=bound),), _rest, _still, x0=(0.0,), T=0.5,
                     horizon=5.0)
         assert np.all(reference(p) == 0.0)
+
+
+def _decay(x, u):
+    return (-x[0] + 0.0 * u[0],)
+
+
+@pytest.mark.parametrize("x0", [1.0, -1.0])
+def test_every_lambda_path_aborts_a_run_that_leaves_a_finite_bound(x0):
+    # x' = -x in |x| <= 1.2: the reference decays inside; lambda_0 = 5 at T = 0.5 jumps to
+    # -1.5 x0, finite and out through the bound opposite the start.
+    p = Problem("decay", (State("a", bound=(-1.2, 1.2)),), _decay, _still, x0=(x0,), T=0.5,
+                horizon=5.0)
+    for J in (naive_J(p, [5.0]), performance_index(p, [5.0])):
+        assert np.array_equal(J, [np.inf])
+    assert np.isfinite(naive_J(p, [1.0])).all()
+
+
+def _approach(target):
+    def rhs(x, u):
+        return (target - x[0] + 0.0 * u[0],)
+    return rhs
+
+
+@pytest.mark.parametrize("target, bound", [(1.0, (-10.0, 1.1)), (-1.0, (-1.1, 10.0))])
+def test_every_lambda_path_aborts_a_run_that_leaves_through_one_bound_only(target, bound):
+    # x' = target - x from 0: lambda_0 = 3 at T = 0.5 overshoots to 1.5 target once, then
+    # oscillates into the target and never nears the other bound: that one alone aborts it.
+    p = Problem("approach", (State("a", bound=bound),), _approach(target), _still, x0=(0.0,),
+                T=0.5, horizon=5.0)
+    for J in (naive_J(p, [3.0]), performance_index(p, [3.0])):
+        assert np.array_equal(J, [np.inf])
+    assert np.isfinite(naive_J(p, [1.0])).all()
+
+
+@pytest.mark.parametrize("bound", [(0.0, 1.0), (-1.0, 0.0)])
+def test_a_run_at_rest_on_a_bound_is_inside_on_every_lambda_path(bound):
+    p = Problem("rest", (State("a", bound=bound),), _rest, _still, x0=(0.0,), T=0.5,
+                horizon=5.0)
+    for J in (naive_J(p, [1.0]), performance_index(p, [1.0]), rk4_at_T(p)):
+        assert np.array_equal(J, [0.0])
