@@ -1,6 +1,7 @@
 """The load-time check of a problem's rhs: paths that disagree are caught, never used silently."""
 import subprocess
 import sys
+import time
 
 import numpy as np
 import pytest
@@ -175,6 +176,23 @@ def test_the_symbolic_path_passes_a_jacobian_error_up_to_one_and_refuses_above(m
 def test_relative_differences_count_agreeing_infinities_as_equal():
     a, b = np.array([np.inf, 2.0, 1.0, 0.0, np.nan]), np.array([np.inf, 1.0, 1.0, 0.0, 1.0])
     assert V._relative(a, b).tolist() == [0.0, 1.0, 0.0, 0.0, np.inf]
+    assert V._relative(np.array([2e-6]), np.array([1e-6])).tolist() == [1.0]  # relative, small
+
+
+def _rotation(x, u):
+    return (x[1], -x[0] + 0.0 * u[0])
+
+
+def test_the_jacobian_tolerance_scales_each_row_by_the_states_size():
+    # At x = (1e3, 1e3) the row of d a'/d x is |D| scale + |F| = 2e3 and the entry's
+    # tolerance |D| + row / scale = 3: one-sided differences (exact here) pass an error up
+    # to 3 ONE_SIDED_RTOL = 3e-3 and no more.
+    p, X, U, F = _pair(_rotation, x0=(1e3, 1e3))
+    A = np.array([[[0.0, 1.0], [-1.0, 0.0]]])
+    for error, flagged in ((2.5e-3, False), (3.5e-3, True)):
+        B = A.copy()
+        B[0, 0, 1] += error
+        assert (V._jacobian_error(p, X, U, F, B).max() > 1.0) == flagged
 
 
 def test_the_check_points_are_the_reference_samples_it_names():
@@ -191,18 +209,37 @@ def _batch_differs(x, u):
     return (x[1], -np.sum(x[0]) + 0.0 * u[0])  # on arrays, the sum over the batch
 
 
+def _batch_fewer(x, u):
+    return (x[1], -x[0] + 0.0 * u[0])[:1 if isinstance(x[0], np.ndarray) else 2]
+
+
+def _batch_slightly(x, u):
+    return (x[1], -x[0] * (1 + 1e-6 * isinstance(x[0], np.ndarray)) + 0.0 * u[0])
+
+
 def _batch_extra(x, u):
     out = (x[1], -x[0] + 0.0 * u[0])
     return out + (x[0],) if isinstance(x[0], np.ndarray) else out  # extra on arrays only
 
 
-@pytest.mark.parametrize("rhs", [_batch_differs, _batch_extra])
+@pytest.mark.parametrize("rhs", [_batch_differs, _batch_extra, _batch_fewer, _batch_slightly])
 def test_a_batched_rhs_that_differs_from_its_points_is_not_batched(rhs):
     p = Problem("batch", (State("y"), State("v")), rhs, lambda t: (0.0,), (1.0, 0.0), T=0.1,
                 horizon=1.0)
     v = V.validate(p)
     assert not v.batched and "differs from rhs on each point" in v.reason
     assert v.symbolic
+
+
+def test_an_rhs_that_fails_on_arrays_is_not_batched_and_the_check_is_timed():
+    def rhs(x, u):
+        return (x[1], -float(np.asarray(x[0])) + 0.0 * u[0])  # float() of a batch raises
+
+    p = Problem("floats", (State("y"), State("v")), rhs, lambda t: (0.0,), (1.0, 0.0), T=0.1,
+                horizon=1.0)
+    t0 = time.perf_counter()
+    v = V.validate(p)
+    assert not v.batched and 0 < v.seconds <= time.perf_counter() - t0
 
 
 def test_an_rhs_with_another_number_of_outputs_on_symbols_is_refused_not_a_crash():
