@@ -41,6 +41,8 @@ def test_untraceable_rhs_loads_with_gradients_and_linearisation_refused(outside,
     assert UNTRACEABLE[name] in err[0] and "np.where" in err[0]
     v = V.validate(problem)
     assert not v.symbolic
+    if "truth value" in UNTRACEABLE[name]:  # it does not trace: no values, no Jacobian
+        assert v.value_error == 0.0 and np.isnan(v.jacobian_error)
     for method in ("ipopt", "nlopt-lbfgs", "sqpmethod"):
         with pytest.raises(ProblemError, match=f"{method} \\(exact gradients\\) is unavailable"):
             optimize(problem, method, 2, seed=0, budget=50)
