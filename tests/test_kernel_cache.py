@@ -172,7 +172,8 @@ def test_damaged_entries_are_compiled_again(isolated):
     for path in binaries:  # numba's object code cut short
         path.write_bytes(path.read_bytes()[:40])
     recovered = run(folder, cache)
-    assert recovered["stats"].get("recovered", 0) >= 1
+    # every entry found damaged is compiled and saved again, once
+    assert 0 < recovered["stats"].get("recovered", 0) == recovered["stats"].get("saves", 0)
     np.testing.assert_allclose(recovered["J"], expected(folder, 2.0, "spring_e"), rtol=1e-12)
     (source,) = (cache / "kernels").glob("k*.py")
     source.write_text(source.read_text()[:200])  # the generated module cut short
@@ -278,3 +279,34 @@ def test_an_unwritable_cache_directory_costs_time_not_the_value(tmp_path, monkey
     monkeypatch.setenv("ARSO_BENCH_CACHE_DIR", str(blocker / "cache"))  # under a file
     monkeypatch.delenv("ARSO_BENCH_CACHE", raising=False)
     assert memo.remembered(solve) == (SCALE * 0.1, SCALE / 3.0)
+
+
+def test_a_cache_file_that_is_not_its_source_is_written_again(isolated):
+    source, key = "x = 1\n", "0" * 64
+    path = kernel_cache._write(source, key)
+    for foreign in ("zzz", source + "y = 2\n", "", "x = 0\n"):  # above, below, empty
+        path.write_text(foreign)
+        assert kernel_cache._write(source, key) == path and path.read_text() == source
+    path.write_bytes(b"\xff\xfe")  # not UTF-8
+    assert kernel_cache._write(source, key) == path and path.read_text() == source
+
+
+def test_an_unwritable_cache_falls_back_to_memory(tmp_path, monkeypatch):
+    blocker = tmp_path / "a-file"
+    blocker.write_text("")
+    monkeypatch.setenv("ARSO_BENCH_CACHE_DIR", str(blocker / "cache"))
+    assert kernel_cache._write("x = 1\n", "1" * 64) is None
+
+
+def test_the_host_key_names_this_cpu_unless_numba_is_told_another(monkeypatch):
+    import numba
+    from llvmlite import binding as ll
+
+    monkeypatch.setattr(kernel_cache, "_host", None)
+    monkeypatch.setattr(numba.config, "CPU_NAME", None)
+    monkeypatch.setattr(numba.config, "CPU_FEATURES", None)
+    host = kernel_cache.host()
+    assert host[5] == ll.get_host_cpu_name() and host[6] == ll.get_host_cpu_features().flatten()
+    monkeypatch.setattr(kernel_cache, "_host", None)
+    monkeypatch.setattr(numba.config, "CPU_NAME", "generic")
+    assert kernel_cache.host()[5] == "generic"

@@ -116,8 +116,9 @@ def _write(source: str, key: str) -> Path | None:
     directory cannot be written."""
     path = directory() / "kernels" / f"k{key}.py"
     try:
-        if not (path.is_file() and path.read_text() == source):
+        # Bytes, not text: a file damaged into invalid UTF-8 is rewritten like any other.
+        if not (path.is_file() and path.read_bytes() == source.encode()):
             write_atomically(path, source)
         return path
-    except (OSError, UnicodeDecodeError):
+    except OSError:
         return None
