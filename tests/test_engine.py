@@ -11,6 +11,7 @@ from arso_bench import (OPERATORS, Problem, State, adams_bashforth, get_problem,
 from arso_bench.engine.naive import naive_J
 from arso_bench.engine.simulation import grid
 from arso_bench.engine.symbolic import J_function
+from arso_bench.engine.trajectory import run
 from arso_bench.problems import oscillator as osc
 
 
@@ -68,6 +69,8 @@ def test_the_naive_loop_agrees_with_the_kernel_at_every_history_length(N):
     p = get_problem("aircraft6")
     lam = np.array(adams_bashforth(N))
     np.testing.assert_allclose(naive_J(p, lam), performance_index(p, lam), rtol=1e-10, atol=0)
+    # and the trajectory kernel's run scores what the J kernel does (+inf if it aborts)
+    np.testing.assert_allclose(run(p, lam).J, performance_index(p, lam), rtol=1e-12, atol=0)
 
 
 @pytest.mark.parametrize("name", ["oscillator", "aircraft6"])
