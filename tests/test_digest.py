@@ -117,7 +117,8 @@ def test_a_module_contributes_only_what_the_code_names():
         return f
     assert digest(reads_K(model(1.0, 1.0))) != digest(reads_K(model(2.0, 1.0)))
     assert digest(reads_K(model(1.0, 1.0))) == digest(reads_K(model(1.0, 9.0)))
-    assert digest(np) == digest(np)  # a versioned library is named, not walked
+    # a versioned library is named, not walked: numpy is digested as an empty module "numpy"
+    assert digest(np) == digest(types.ModuleType("numpy"))
     lib1, lib2 = types.ModuleType("numpy.extra"), types.ModuleType("numpy.extra")
     lib1.K, lib2.K = 1.0, 2.0
     assert digest(reads_K(lib1)) == digest(reads_K(lib2))
