@@ -310,3 +310,23 @@ def test_the_host_key_names_this_cpu_unless_numba_is_told_another(monkeypatch):
     monkeypatch.setattr(kernel_cache, "_host", None)
     monkeypatch.setattr(numba.config, "CPU_NAME", "generic")
     assert kernel_cache.host()[5] == "generic"
+
+
+def test_only_the_kernels_own_functions_are_cached_not_a_bound_dispatcher(isolated):
+    # The compiled rhs is bound in the kernels' namespace; its module is the user's, and
+    # numba must not be made to cache it beside the user's source (names either side of ours).
+    import numba
+
+    source = "import numba\n\n\n@numba.njit(cache=True)\ndef step(x):\n    return x + 1.0\n"
+    bound = {}
+    for binding, module in (("early", "arso_bench.problems.user"), ("late", "zzz_user")):
+        def rhs(x):
+            return 2.0 * x
+        rhs.__module__ = module
+        bound[binding] = numba.njit(rhs)
+    before = {binding: dispatcher._cache for binding, dispatcher in bound.items()}
+    module, cached = kernel_cache.load(source, "2" * 64, dict(bound), cache=True)
+    assert cached and isinstance(module.step._cache, kernel_cache._RecoveringCache)
+    assert module.step(1.0) == 2.0
+    for binding, dispatcher in bound.items():
+        assert getattr(module, binding) is dispatcher and dispatcher._cache is before[binding]

@@ -1,4 +1,5 @@
 """The load-time check of a problem's rhs: paths that disagree are caught, never used silently."""
+import re
 import subprocess
 import sys
 import time
@@ -195,6 +196,51 @@ def test_the_jacobian_tolerance_scales_each_row_by_the_states_size():
         B = A.copy()
         B[0, 0, 1] += error
         assert (V._jacobian_error(p, X, U, F, B).max() > 1.0) == flagged
+
+
+def _kink(x, u):
+    return (np.abs(x[0]) + 3.0 * x[1], x[1] + 0.0 * u[0])
+
+
+@pytest.mark.parametrize("entry, tolerance", [
+    # At x = (0, 0.5): scale = max(1, |x|) = (1, 1), F = (1.5, 0.5), and at the kink the
+    # central difference of |a| is 0 (one-sided +-1), so row a is 0 + 3 + 1.5 = 4.5.
+    ((0, 0), 4.5 * V.JACOBIAN_RTOL),   # central: |D| + row / scale = 0 + 4.5
+    ((0, 1), 7.5 * V.ONE_SIDED_RTOL),  # all three agree (3), one-sided wider: 3 + 4.5
+])
+def test_the_jacobian_tolerance_at_a_kink_is_the_central_differences_row(entry, tolerance):
+    p, X, U, F = _pair(_kink, x0=(0.0, 0.5))
+    A = np.array([[[0.0, 3.0], [0.0, 1.0]]])
+    for fraction, flagged in ((0.93, False), (1.07, True)):
+        B = A.copy()
+        B[(0, *entry)] += fraction * tolerance
+        e = V._jacobian_error(p, X, U, F, B)
+        assert e[(0, *entry)] == pytest.approx(fraction, rel=1e-6)
+        assert (e.max() > 1.0) == flagged
+
+
+def _swing(x, u):
+    return (x[1], -4.0 * np.sin(x[0]) + 0.0 * u[0])
+
+
+def test_a_refused_jacobian_quotes_the_symbolic_entry_and_the_central_difference(monkeypatch):
+    # At t = 0, x = (1, 0): d b'/d a = -4 cos 1; a one-sided difference is off by h/2 4 sin 1
+    # = 1e-5, in the quoted nine digits.
+    p = Problem("swing", (State("a"), State("b")), _swing, lambda t: (0.0,), (1.0, 0.0),
+                T=0.1, horizon=1.0)
+
+    def error(problem, X, U, F, A):
+        e = np.zeros(A.shape)
+        e[0, 1, 0] = 2.0
+        return e
+
+    monkeypatch.setattr(V, "_jacobian_error", error)
+    v = V.validate(p)
+    found = re.search(r"d xdot\[1\]/d x\[0\] = (\S+) differs from central differences (\S+) "
+                      r"at t = 0 s", v.reason)
+    assert not v.symbolic and v.jacobian_error == 2.0 and found
+    assert abs(float(found[1]) + 4 * np.cos(1.0)) < 1e-8  # symbolic: exact
+    assert abs(float(found[2]) + 4 * np.cos(1.0)) < 1e-8  # central: O(h^2)
 
 
 def test_the_check_points_are_the_reference_samples_it_names():

@@ -82,7 +82,7 @@ class _RecoveringCache(FunctionCache):
         STATS["saves"] += 1
 
 
-def load(source: str, key: str, bindings: dict, *, cache: bool = True
+def load(source: str, key: str, bindings: dict, *, cache: bool
          ) -> tuple[types.ModuleType, bool]:
     """The module of ``source`` with ``bindings`` in its namespace, and whether it is cached.
 

@@ -201,8 +201,9 @@ def _symbolic(problem, X, U, F, t) -> tuple[bool, str, float, float]:
     if e.max() > 1.0:
         p, i, j = np.unravel_index(np.argmax(e), e.shape)
         D = _differences(problem.rhs, X[p], U[p])[0]
-        return False, (f"the symbolic Jacobian d xdot[{i}]/d x[{j}] = {A[p, i, j]:g} differs "
-                       f"from central differences {D[i, j]:g} at t = {t[p]:g} s, so exact "
+        # Nine digits: the two differ from the sixth on at the tolerance.
+        return False, (f"the symbolic Jacobian d xdot[{i}]/d x[{j}] = {A[p, i, j]:.9g} differs "
+                       f"from central differences {D[i, j]:.9g} at t = {t[p]:g} s, so exact "
                        "gradients and the linearisation are unavailable"), \
             float(d.max()), float(e.max())
     return True, "", float(d.max()), float(e.max())
