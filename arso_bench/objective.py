@@ -21,6 +21,8 @@ in its place (:mod:`arso_bench.optimizers.penalty`); they are not computed, and 
 charged as a value. A method so never receives a value and derivatives that contradict each
 other. At a finite trial a non-finite gradient or Hessian is a fault of the symbolic path
 (an rhs it cannot evaluate), raised as :class:`DerivativeError`, never passed on as a number.
+A candidate that is not finite (NaN or inf) is no trial at all but a fault of the method that
+proposed it: refused with a ValueError before it is charged, so the run ends as an error.
 """
 from __future__ import annotations
 
@@ -54,6 +56,18 @@ class BudgetExhausted(Exception):
 
 class DerivativeError(ArithmeticError):
     """A non-finite gradient or Hessian at a trial whose score is finite."""
+
+
+def _finite(lam: np.ndarray, theta: np.ndarray) -> np.ndarray:
+    """``lam``, if finite. A NaN or infinite candidate is no trial that diverged but a fault of
+    the method that proposed it, raised before it is charged: kept as the best so far it
+    would be the run's answer."""
+    finite = np.atleast_1d(np.isfinite(lam).all(axis=-1))
+    if not finite.all():
+        first = np.atleast_2d(theta)[~finite][0]
+        raise ValueError(f"a candidate must be finite: the method proposed parameters "
+                         f"{first.tolist()}")
+    return lam
 
 
 @dataclass(frozen=True)
@@ -197,7 +211,7 @@ class Objective:
         theta = np.asarray(theta, dtype=float).reshape(-1)
         if theta.size != self.dim:
             raise ValueError(f"expected {self.dim} parameters, got {theta.size}")
-        return self.family.lambdas(theta)
+        return _finite(self.family.lambdas(theta), theta)
 
     def _record(self, lam: np.ndarray, J: np.ndarray):
         self._recent.append(lam.tobytes())
@@ -258,11 +272,11 @@ class Objective:
         trials at once and still be charged exactly what it would be one by one; the rows
         after the stop were computed speculatively and are discarded unseen.
         """
-        lam = np.asarray(lambdas, dtype=float).reshape(-1, self.dim)
+        theta = np.asarray(lambdas, dtype=float).reshape(-1, self.dim)
         self._last = None
+        lam = _finite(self.family.lambdas(theta), theta)
         if self._screen is not None:
-            return self._screened_batch(lam, stop)
-        lam = self.family.lambdas(lam)
+            return self._screened_batch(theta, stop)
         room = min(len(lam), self.budget - self.evaluations)
         J = performance_index(self.problem, lam[:room]) if room > 0 else np.empty((0, self.problem.n))
         m = room
@@ -276,11 +290,11 @@ class Objective:
             self._charge(1)
         return J[:m]
 
-    def _screened_batch(self, lam: np.ndarray, stop) -> np.ndarray:
+    def _screened_batch(self, theta: np.ndarray, stop) -> np.ndarray:
         """``batch`` with the screen on, one candidate at a time: screened rows are +inf and
         free, and each row's screen is only consulted if the trial is reached."""
         out = []
-        for row in lam:
+        for row in theta:
             out.append(self.vector(row))
             if stop is not None and np.asarray(stop(out[-1][None]))[0]:
                 break

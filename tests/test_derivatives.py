@@ -14,7 +14,12 @@ import pytest
 
 from arso_bench import (Objective, ProblemError, get_optimizer, get_problem, optimize,
                         performance_index)
+from arso_bench.family import get_family
+from arso_bench.harness.plan import RunSpec
+from arso_bench.harness.record import pack
+from arso_bench.harness.store import Store
 from arso_bench.objective import COUNTED_COSTS, BudgetExhausted, DerivativeError
+from arso_bench.optimizer import Optimizer
 
 # A point of aircraft6 outside the stable set, where the symbolic path (which has no abort
 # bounds) gives a finite gradient of about 1e25.
@@ -216,8 +221,6 @@ def test_only_the_best_and_the_recent_are_evaluated_whatever_their_bytes():
 
 
 def test_a_family_for_another_n_is_refused():
-    from arso_bench.family import get_family
-
     for N, family_N in ((2, 3), (3, 2)):
         with pytest.raises(ValueError, match="family"):
             aircraft6(N=N, family=get_family("free", family_N))
@@ -279,3 +282,41 @@ def test_a_value_after_a_derivative_at_an_aborted_trial_is_charged():
     o.score_and_gradient(ABORTED)  # +inf: charged one value, no derivative computed
     assert o.evaluations == 1
     assert np.isinf(o.vector(ABORTED)).all() and o.evaluations == 2
+
+
+class _NaNSearch(Optimizer):
+    """A broken method: its second candidate is NaN."""
+
+    name = "nan-search"
+
+    def _run(self, objective, start, rng):
+        objective.score(start)
+        objective.score(np.full(len(start), np.nan))
+
+
+@pytest.mark.parametrize("bad", [np.nan, np.inf, -np.inf])
+def test_a_non_finite_candidate_is_the_methods_fault_refused_before_its_charge(bad, tmp_path):
+    theta = (1.2, bad)
+    for screen in (False, True):
+        o = aircraft6(screen=screen)
+        for ask in (o.vector, o.score, o.score_and_gradient, o.score_gradient_hessian):
+            with pytest.raises(ValueError, match=r"must be finite: .* parameters \[1.2, "):
+                ask(theta)
+        with pytest.raises(ValueError, match=r"must be finite: .* parameters \[1.2, "):
+            o.batch([(1.5, -0.5), theta, (1.4, -0.4), (1.3, bad)])  # none runs; the first named
+        assert o.evaluations == 0 and o.trace == [] and o.best_lambdas is None
+    # Finite parameters whose family maps them past the largest float are refused alike.
+    o = aircraft6(N=3, family=get_family("order:2", 3))  # lambda_1 = -0.5 - 2 theta
+    with pytest.raises(ValueError, match=r"must be finite: .* parameters \[1e\+308\]"):
+        with np.errstate(over="ignore"):
+            o.score((1e308,))
+    # Kept as the best so far, the NaN would have been the run's answer, and one a record
+    # cannot store (JSON has no NaN): the run ends as an error saying why, its best the start.
+    r = optimize("aircraft6", _NaNSearch(), 2, seed=0, budget=10)
+    assert r.status == "error" and "must be finite" in r.message
+    assert r.lambdas == (1.0, 0.0) and r.evaluations == 1
+    record, trace = pack(RunSpec("aircraft6", "nan-search", (), 2, 0, 10), None, r.status,
+                         r.message, r)
+    with Store(tmp_path / "store", writable=True) as store:
+        store.append(record, trace)
+    assert Store(tmp_path / "store").records[0]["message"] == r.message
