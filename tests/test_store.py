@@ -299,15 +299,17 @@ def test_a_short_or_failed_write_is_one_store_error_and_the_runs_before_stay_who
         signal.signal(signal.SIGXFSZ, handler)
 
 
-def test_a_record_that_is_not_json_is_refused_and_its_trace_dropped_later(tmp_path):
+def test_a_record_or_trace_that_is_not_json_is_refused_with_nothing_written(tmp_path):
     r1, t1 = run(1)
     with Store(tmp_path, writable=True) as store:
-        with pytest.raises(ValueError, match="JSON compliant"):
-            store.append({**r1, "J": [float("nan")]}, t1)
-        assert store.records == [] and store.traces == {}
-    assert (tmp_path / "runs.jsonl").read_bytes() == b""
-    quietly(lambda: Store(tmp_path, writable=True)).close()
-    assert (tmp_path / "traces.jsonl").read_bytes() == b""
+        for record, trace in (({**r1, "J": [float("nan")]}, t1), (r1, {**t1, "J": [[1e999]]})):
+            with pytest.raises(ValueError, match="JSON compliant"):
+                store.append(record, trace)
+            assert store.records == [] and store.traces == {}
+            assert (tmp_path / "traces.jsonl").read_bytes() == b""  # no orphan trace
+            assert (tmp_path / "runs.jsonl").read_bytes() == b""
+        store.append(r1, t1)
+    assert Store(tmp_path).records == [r1]
 
 
 def test_a_file_of_another_name_or_schema_version_is_read_by_the_same_rules(tmp_path):

@@ -246,9 +246,11 @@ class Store:
             if not here:
                 raise StoreError(f"{path} was moved, removed or replaced during the sweep; "
                                  f"{written} runs were stored before, in the file opened then")
-        for fd, path, obj in ((self._traces_fd, self.traces_path, trace),
-                              (self._runs_fd, self.runs_path, record)):
-            line = _dumps(obj)
+        # Both lines are made before either is written: one that JSON cannot hold (a NaN)
+        # raises with nothing written, never after an orphan trace.
+        lines = (_dumps(trace), _dumps(record))
+        for fd, path, line in ((self._traces_fd, self.traces_path, lines[0]),
+                               (self._runs_fd, self.runs_path, lines[1])):
             try:
                 if os.write(fd, line) != len(line):
                     raise OSError(0, "short write (disk full?)")
