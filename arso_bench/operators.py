@@ -20,6 +20,7 @@ Hairer, Norsett, Wanner, Solving Ordinary Differential Equations I, sec. III.1 (
 """
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from fractions import Fraction
 
@@ -99,8 +100,15 @@ def get_operator(spec: str) -> Operator:
 
 
 def as_lambdas(lambdas) -> np.ndarray:
-    """Coefficients as float64 of shape (N,) or (B, N), N >= 1, or a ValueError."""
+    """Finite coefficients as float64 of shape (N,) or (B, N), N >= 1, or a ValueError (a NaN
+    operator is no operator whose run diverged: its J would read as an aborted trial)."""
     lam = np.asarray(lambdas, dtype=float)
     if lam.ndim not in (1, 2) or lam.shape[-1] < 1:
         raise ValueError(f"lambdas must have shape (N,) or (B, N) with N >= 1, got {lam.shape}")
+    # One candidate through math: numpy's isfinite and all cost about 5 us a call here, a
+    # sixth of an evaluation of J.
+    if not (all(map(math.isfinite, lam.tolist())) if lam.ndim == 1 else np.isfinite(lam).all()):
+        rows = lam.reshape(-1, lam.shape[-1])
+        first = rows[~np.isfinite(rows).all(axis=1)][0]
+        raise ValueError(f"lambdas must be finite, got {first.tolist()}")
     return lam

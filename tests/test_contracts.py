@@ -8,7 +8,8 @@ from fractions import Fraction
 import numpy as np
 import pytest
 
-from arso_bench import Problem, State, adams_bashforth, reference
+from arso_bench import (Problem, State, adams_bashforth, get_problem, performance_index,
+                        reference)
 from arso_bench.harness.plan import ENTROPY, RunSpec, canonical, frozen_options, plan, seeds
 from arso_bench.index import dominates, score
 from arso_bench.report import stats
@@ -166,7 +167,6 @@ def test_summary_row_by_hand():
 
 def test_J_scale_is_forward_difference_and_one_where_that_is_zero():
     from arso_bench.index import J_scale
-    from arso_bench import performance_index
     p = Problem("decay-still", (State("x"), State("c")), lambda x, u: (-x[0], 0.0),
                 lambda t: (0.0,), x0=(1.0, 2.0), T=0.5, horizon=3.0)
     fd = performance_index(p, [1.0])
@@ -176,7 +176,6 @@ def test_J_scale_is_forward_difference_and_one_where_that_is_zero():
 
 def test_J_scale_of_an_aborted_forward_difference_is_one():
     from arso_bench.index import J_scale
-    from arso_bench import performance_index
     stiff = Problem("stiff", (State("x", bound=100.0),), lambda x, u: (-10.0 * x[0],),
                     lambda t: (0.0,), x0=(1.0,), T=0.5, horizon=3.0)
     assert np.isinf(performance_index(stiff, [1.0])).all()  # fd multiplies x by -4 per step
@@ -219,6 +218,23 @@ def test_as_lambdas_shapes():
     for bad in (1.0, [], np.zeros((2, 0)), np.zeros((1, 1, 1))):
         with pytest.raises(ValueError, match="lambdas must have shape"):
             as_lambdas(bad)
+
+
+@pytest.mark.parametrize("bad, first", [
+    ((np.nan, 0.5), r"\[nan, 0.5\]"), ((1.5, -np.inf), r"\[1.5, -inf\]"),
+    ([[1.5, -0.5], [1.4, -0.4], [np.inf, 0.0], [np.nan, 1.0]], r"\[inf, 0.0\]")])
+def test_a_non_finite_operator_is_refused_naming_its_first_bad_row_not_scored_aborted(bad, first):
+    # J = +inf means a run that left its bounds; a NaN operator has no run to speak of.
+    from arso_bench.analysis.stability import run_stability
+    from arso_bench.engine.trajectory import run
+
+    p = get_problem("oscillator")
+    with pytest.raises(ValueError, match="lambdas must be finite, got " + first):
+        performance_index(p, bad)
+    if np.ndim(bad) == 1:
+        for call in (run, run_stability):
+            with pytest.raises(ValueError, match="lambdas must be finite, got " + first):
+                call(p, bad)
 
 
 def test_quartiles_exact_percentiles_and_ecdf_targets():
