@@ -141,6 +141,7 @@ class Problem:
             raise ProblemError(f"{self.name}: states must be a non-empty sequence of State")
         for s in states:
             s.limits
+        _unique(self.name, "state", [s.name for s in states])
         set_(self, "states", states)
         if not callable(self.rhs):
             raise ProblemError(f"{self.name}: rhs is not callable")
@@ -161,6 +162,7 @@ class Problem:
             inputs = ()
         if not inputs or not all(isinstance(i, str) for i in inputs):
             raise ProblemError(f"{self.name}: inputs must be a non-empty sequence of names")
+        _unique(self.name, "input", inputs)
         set_(self, "inputs", inputs)
         published = tuple(self.published)
         if not all(isinstance(p, Published) for p in published):
@@ -257,6 +259,16 @@ def _positive(name: str, what: str, value) -> float:
     if not (math.isfinite(v) and v > 0):
         raise ProblemError(f"{name}: {what} must be positive and finite, got {value!r}")
     return v
+
+
+def _unique(name: str, what: str, names) -> None:
+    """Names key the J of the operator card and the columns of a trajectory or input CSV: a
+    repeated one would silently drop a value there."""
+    if not all(isinstance(v, str) and v for v in names):
+        raise ProblemError(f"{name}: every {what} needs a non-empty name")
+    repeated = next((v for k, v in enumerate(names) if v in names[:k]), None)
+    if repeated is not None:
+        raise ProblemError(f"{name}: {what} names must differ; {repeated!r} is used twice")
 
 
 def periods(name: str, T: float, horizon: float) -> int:

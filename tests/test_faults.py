@@ -38,6 +38,18 @@ def test_control_not_callable_or_wrong_length():
         make(control=lambda t: (1.0, 2.0))
 
 
+def test_states_and_inputs_need_names_that_differ():
+    # The operator card keys J by state name: a repeated one would lose a component there.
+    for states, inputs, refusal in (
+            ((State("y"), State("y")), "u", "state names must differ; 'y' is used twice"),
+            ((State("y"), State("")), "u", "every state needs a non-empty name"),
+            ((State("y"), State(None)), "u", "every state needs a non-empty name"),
+            (STATES, ("u", "w", "u"), "input names must differ; 'u' is used twice"),
+            (STATES, ("u", ""), "every input needs a non-empty name")):
+        with pytest.raises(ProblemError, match=f"faulty: {refusal}"):
+            Problem("faulty", states, osc.rhs, osc.control, (0.0, 0.0), inputs=inputs)
+
+
 def test_control_failing_later_is_caught_when_the_grid_is_built():
     p = make(control=lambda t: (np.nan,) if t > 3 else (0.0,))
     with pytest.raises(ProblemError, match=r"faulty: control\(3.5\) is not finite"):
