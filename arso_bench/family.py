@@ -209,6 +209,8 @@ def conditions_of(spec: str) -> int:
 
 def get_family(spec: str, N: int) -> Family:
     """``free``, ``consistent`` or ``order:P`` for N lambdas, or a ValueError in one line."""
+    if not isinstance(N, (int, np.integer)) or isinstance(N, bool) or N < 1:
+        raise ValueError(f"N must be a positive integer, got {N!r}")
     P = conditions_of(spec)
     if P > N:
         raise ValueError(f"family {spec} needs N >= {P}, got N = {N}")

@@ -121,9 +121,10 @@ class Objective:
     def __init__(self, problem: Problem, n_params: int, *, budget: int, bounds=None,
                  start=None, vector_rule: bool = False, screen: bool = False,
                  family: Family | None = None, costs=None):
-        if not isinstance(n_params, (int, np.integer)) or n_params < 1:
+        if not isinstance(n_params, (int, np.integer)) or isinstance(n_params, bool) \
+                or n_params < 1:
             raise ValueError(f"n_params must be a positive integer, got {n_params!r}")
-        if not isinstance(budget, (int, np.integer)) or budget < 1:
+        if not isinstance(budget, (int, np.integer)) or isinstance(budget, bool) or budget < 1:
             raise ValueError(f"budget must be a positive integer, got {budget!r}")
         self.problem, self.n_params, self.budget = problem, int(n_params), int(budget)
         self.family = order_family(0, self.n_params) if family is None else family

@@ -29,6 +29,11 @@ def optimize(problem, optimizer, n_params: int, *, seed, budget: int, start=None
         :mod:`arso_bench.family`; the start is then lambdas in the family and the bounds
         are on its parameters.
     """
+    # None would draw fresh entropy: a run no one could repeat, so it is refused.
+    if not (isinstance(seed, np.random.SeedSequence)
+            or isinstance(seed, (int, np.integer)) and not isinstance(seed, bool) and seed >= 0):
+        raise ValueError(f"seed must be a non-negative integer or a numpy.random.SeedSequence, "
+                         f"got {seed!r}")
     problem = get_problem(problem)
     method = get_optimizer(optimizer, **(options or {}))
     objective = method.objective(problem, n_params, budget=budget, bounds=bounds, start=start,

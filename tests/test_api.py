@@ -71,3 +71,23 @@ def test_screen_that_rejects_the_start_warns():
         warnings.simplefilter("error")
         get_optimizer("arso", screen_unstable=True).objective(get_problem("aircraft6"), 1,
                                                               budget=10)
+
+
+@pytest.mark.parametrize("kwargs, refusal", [
+    ({"seed": None}, "seed must be a non-negative integer or a numpy.random.SeedSequence, "
+                     "got None"),  # fresh entropy: a run no one could repeat
+    ({"seed": -1}, "seed must be .*, got -1"), ({"seed": True}, "seed must be .*, got True"),
+    ({"seed": 1.0}, "seed must be .*, got 1.0"),
+    ({"seed": 0, "budget": True}, "budget must be a positive integer, got True"),
+    ({"seed": 0, "n_params": True}, "N must be a positive integer, got True"),
+    ({"seed": 0, "n_params": 2.0}, "N must be a positive integer, got 2.0")])
+def test_seed_budget_and_n_of_the_wrong_kind_are_refused_by_name(kwargs, refusal):
+    kwargs = {"budget": 20, "n_params": 2, **kwargs}
+    with pytest.raises(ValueError, match=refusal):
+        optimize("oscillator", "nelder-mead", kwargs.pop("n_params"), **kwargs)
+
+
+def test_a_seed_sequence_and_its_integer_give_the_same_run():
+    a = optimize("oscillator", "arso", 2, seed=np.random.SeedSequence(7), budget=60)
+    b = optimize("oscillator", "arso", 2, seed=7, budget=60)
+    assert a.lambdas == b.lambdas and a.evaluations == b.evaluations == 60
