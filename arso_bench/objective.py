@@ -35,6 +35,7 @@ import numpy as np
 from .engine.simulation import grid, performance_index
 from .family import Family, order_family
 from .index import J_scale, _dominates, score
+from .operators import all_finite
 from .problem import Problem
 
 
@@ -62,9 +63,8 @@ def _finite(lam: np.ndarray, theta: np.ndarray) -> np.ndarray:
     """``lam``, if finite. A NaN or infinite candidate is no trial that diverged but a fault of
     the method that proposed it, raised before it is charged: kept as the best so far it
     would be the run's answer."""
-    finite = np.atleast_1d(np.isfinite(lam).all(axis=-1))
-    if not finite.all():
-        first = np.atleast_2d(theta)[~finite][0]
+    if not all_finite(lam):
+        first = np.atleast_2d(theta)[~np.isfinite(np.atleast_2d(lam)).all(axis=1)][0]
         raise ValueError(f"a candidate must be finite: the method proposed parameters "
                          f"{first.tolist()}")
     return lam

@@ -99,15 +99,19 @@ def get_operator(spec: str) -> Operator:
         raise ValueError(f"unknown operator {spec!r}; known: {', '.join(OPERATORS)}") from None
 
 
+def all_finite(a: np.ndarray) -> bool:
+    """``np.isfinite(a).all()``; one candidate (1-D) through math, at about 1 us, where numpy's
+    two calls cost 5 to 25 us here, up to half an evaluation of J."""
+    return all(map(math.isfinite, a.tolist())) if a.ndim == 1 else bool(np.isfinite(a).all())
+
+
 def as_lambdas(lambdas) -> np.ndarray:
     """Finite coefficients as float64 of shape (N,) or (B, N), N >= 1, or a ValueError (a NaN
     operator is no operator whose run diverged: its J would read as an aborted trial)."""
     lam = np.asarray(lambdas, dtype=float)
     if lam.ndim not in (1, 2) or lam.shape[-1] < 1:
         raise ValueError(f"lambdas must have shape (N,) or (B, N) with N >= 1, got {lam.shape}")
-    # One candidate through math: numpy's isfinite and all cost about 5 us a call here, a
-    # sixth of an evaluation of J.
-    if not (all(map(math.isfinite, lam.tolist())) if lam.ndim == 1 else np.isfinite(lam).all()):
+    if not all_finite(lam):
         rows = lam.reshape(-1, lam.shape[-1])
         first = rows[~np.isfinite(rows).all(axis=1)][0]
         raise ValueError(f"lambdas must be finite, got {first.tolist()}")

@@ -211,11 +211,12 @@ def _sweep(args, specs, optimizers, problems, N, jobs) -> int:
             print(f"arso-bench: {len(store.records)} runs are stored in {args.out}; "
                   "continue with the same command and --resume", file=sys.stderr)
             raise
-    report = build(args.out)
-    if not args.quiet:
+    if not args.quiet:  # before the report, whose figures take seconds each
         print(f"{log['runs_done']} runs done ({log['errors']} errors), "
               f"{log['runs_done_before']} were stored already; {log['elapsed_seconds']:.0f} s; "
-              f"report: {os.path.join(args.out, 'report.md')}")
+              f"report: {os.path.join(args.out, 'report.md')}", flush=True)
+    report = build(args.out)
+    if not args.quiet:
         print(headline(report["rows"]))
         for cell, a in log.get("screen_audit", {}).items():
             print(f"stability screen (a heuristic), {cell}: of {a['screened']} candidates it "
