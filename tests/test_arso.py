@@ -184,12 +184,7 @@ def test_only_a_dominating_trial_ends_a_batch_and_one_tie_is_allowed():
     # which trial 5 does not dominate (it would trial 2's).
     J = lambda k, lam: {1: [1.0, 1.0], 2: [0.5, 2.0], 3: [1.0, 1.0], 4: [0.5, 1.0],
                         5: [0.5, 1.5]}.get(k, [2.0, 2.0])
-    start = np.array([1.0, 0.0])
-    best, trials = arso_run(J, R=8, F=8)
-    u, = uniforms(0, 4)
-    np.testing.assert_allclose(trials[1:4], start + SQRT3 * 0.1 * (2 * u[:3] - 1), rtol=0,
-                               atol=1e-15)
-    np.testing.assert_array_equal(best, trials[3])
+    assert_first_batch_accepts(J, 3)
 
 
 def test_a_partly_infinite_J_does_not_end_a_batch_after_an_aborted_start():
@@ -197,12 +192,18 @@ def test_a_partly_infinite_J_does_not_end_a_batch_after_an_aborted_start():
     # runs on to trial 3, which is finite and accepted.
     inf = np.inf
     J = lambda k, lam: {1: [inf, inf], 2: [inf, 0.5], 3: [1.0, 1.0]}.get(k, [2.0, 2.0])
-    start = np.array([1.0, 0.0])
+    assert_first_batch_accepts(J, 2)
+
+
+def assert_first_batch_accepts(J, trial):
+    """ARSO on the scripted J: the first batch's trials up to ``trial`` (counted after the
+    start) are the generator's next uniforms about the start, and that trial is the best."""
     best, trials = arso_run(J, R=8, F=8)
     u, = uniforms(0, 4)
-    np.testing.assert_allclose(trials[1:3], start + SQRT3 * 0.1 * (2 * u[:2] - 1), rtol=0,
-                               atol=1e-15)
-    np.testing.assert_array_equal(best, trials[2])
+    start = np.array([1.0, 0.0])
+    np.testing.assert_allclose(trials[1:trial + 1], start + SQRT3 * 0.1 * (2 * u[:trial] - 1),
+                               rtol=0, atol=1e-15)
+    np.testing.assert_array_equal(best, trials[trial])
 
 
 def test_score_rule_refuses_an_equal_score_at_the_end_of_a_batch():
