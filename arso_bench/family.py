@@ -33,6 +33,7 @@ conditions of multistep methods).
 """
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from fractions import Fraction
 
@@ -92,7 +93,8 @@ class OrderMet:
     @property
     def order(self) -> int:
         """The largest P with conditions 0, ..., P - 1 all met (0 if r = 0 fails)."""
-        met = np.abs(self.residuals) <= self.tolerances
+        # A residual that overflowed is no condition met, whatever its tolerance.
+        met = np.isfinite(self.residuals) & (np.abs(self.residuals) <= self.tolerances)
         return int(met.size if met.all() else np.argmin(met))
 
     def as_dict(self) -> dict:
@@ -108,11 +110,26 @@ class OrderMet:
                 "the size of the terms)")
 
 
+def consistency(lambdas) -> float:
+    """sum(lambda) - 1 (0 for a consistent operator): the sum exactly rounded, and +-inf
+    where it exceeds the largest float, which ``math.fsum`` raises on."""
+    lam = [float(v) for v in lambdas]
+    try:
+        return math.fsum(lam) - 1.0
+    except OverflowError:
+        exact = sum(map(Fraction, lam)) - 1
+        try:
+            return float(exact)
+        except OverflowError:
+            return math.inf if exact > 0 else -math.inf
+
+
 def order_met(lambdas) -> OrderMet:
     """The order conditions that ``lambdas`` (N,) meet, see :class:`OrderMet`."""
     lam = np.asarray(lambdas, dtype=float).reshape(-1)
     V, b = order_conditions(lam.size, lam.size)
-    return OrderMet(V @ lam - b, ORDER_RTOL * (1.0 + np.abs(V) @ np.abs(lam)))
+    with np.errstate(over="ignore", invalid="ignore"):  # an inf residual meets nothing
+        return OrderMet(V @ lam - b, ORDER_RTOL * (1.0 + np.abs(V) @ np.abs(lam)))
 
 
 @dataclass(frozen=True, eq=False)

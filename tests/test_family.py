@@ -128,3 +128,24 @@ def test_run_sweeps_families_into_one_report(tmp_path):
     assert "### Families side by side" in text
     assert "| free median score | free evals to 0.1 | consistent median score |" in text
     assert "nelder-mead@consistent" in text
+
+
+def test_consistency_is_the_exactly_rounded_sum_less_one_and_overflows_to_inf():
+    from arso_bench.family import consistency
+
+    assert consistency([0.1] * 10) == 0.0  # fsum: a left-to-right sum gives -1.1e-16
+    assert consistency((1.5, -0.5)) == 0.0 and consistency([0.25]) == -0.75
+    assert consistency((1e308, 1e308)) == np.inf and consistency((-1e308, -1e308)) == -np.inf
+    assert consistency((1e308, 1e308, -1e308)) == 1e308  # exact where only the sum overflows
+
+
+def test_an_order_condition_whose_residual_overflows_is_not_met():
+    import warnings
+
+    from arso_bench.family import order_met
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        m = order_met((1e308, 1e308))
+    assert m.residuals[0] == np.inf and m.order == 0
+    assert order_met((1.5, -0.5)).order == 2

@@ -2,6 +2,7 @@
 import json
 import subprocess
 import sys
+import warnings
 
 import numpy as np
 import pytest
@@ -177,3 +178,22 @@ def test_screened_batch_ends_at_the_first_stop_and_charges_only_what_passed():
     J = obj.batch([DT, AB2, DT, AB2], stop=lambda J: np.isfinite(J).all(axis=1))
     assert J.shape == (2, p.n) and np.isinf(J[0]).all() and np.isfinite(J[1]).all()
     assert obj.evaluations == 1 and obj.screened == 1
+
+
+@pytest.mark.parametrize("name", ["oscillator", "aircraft12"])
+def test_coefficients_near_the_largest_float_are_unstable_not_a_crash(name):
+    # T lambda mu overflows to inf there, which LAPACK refuses: the roots read +inf instead,
+    # quietly (warnings are errors here).
+    p = get_problem(name)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        r = run_stability(p, (1e308, 1e308))
+        z = root_modulus((1e308, 1e308), np.array([-1e10, -0.5, 1e-3 + 2j]))
+    assert not r.stable and r.spectral_radius.max() > 1e300 and r.margin.max() > 1e300
+    assert z[0] == np.inf and z[1] > 1e300 and np.isfinite(z[1])  # only the overflowed one
+    # A finite operator's verdict is untouched by the fallback: AB2 is stable on the
+    # oscillator, and its roots are those numpy finds directly.
+    if name == "aircraft12":  # T lambda A overflows there (|T A| > 1 in some entry)
+        assert r.spectral_radius.max() == np.inf
+    else:
+        assert run_stability(p, adams_bashforth(2)).stable

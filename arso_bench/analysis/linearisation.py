@@ -76,7 +76,10 @@ def transition_matrix(A: np.ndarray, lambdas, T: float) -> np.ndarray:
     N, n = lam.size, A.shape[-1]
     I = np.eye(n)
     Phi = np.zeros(A.shape[:-2] + (n * N, n * N))
-    Phi[..., :n, :n] = I + T * lam[0] * A
+    # Coefficients near the largest float overflow T lambda A to inf: the eigenvalues then
+    # read +inf (stability._eigvals), an unstable operator, with no numpy warning on the way.
+    with np.errstate(over="ignore", invalid="ignore"):
+        Phi[..., :n, :n] = I + T * lam[0] * A
     for j in range(1, N):
         Phi[..., :n, j * n:(j + 1) * n] = T * lam[j] * I
     if N > 1:

@@ -63,7 +63,8 @@ def characteristic_polynomial(lambdas, q) -> np.ndarray:
     c = np.zeros(q.shape[:-1] + (lam.size + 1,), dtype=complex)
     c[..., 0] = 1.0
     c[..., 1] = -1.0
-    c[..., 1:] -= q * lam
+    with np.errstate(over="ignore", invalid="ignore"):  # overflowed: roots read +inf
+        c[..., 1:] -= q * lam
     return c
 
 
@@ -74,7 +75,19 @@ def roots(lambdas, q) -> np.ndarray:
     C = np.zeros(c.shape[:-1] + (N, N), dtype=complex)
     C[..., 0, :] = -c[..., 1:]
     C[..., np.arange(1, N), np.arange(N - 1)] = 1.0
-    return np.linalg.eigvals(C)
+    return _eigvals(C)
+
+
+def _eigvals(M: np.ndarray) -> np.ndarray:
+    """Eigenvalues of the matrices M (..., n, n); +inf for a matrix with a non-finite entry,
+    which LAPACK refuses: coefficients so large that T lambda mu overflows give roots beyond
+    any bound, an unstable operator, not an error."""
+    finite = np.isfinite(M).all(axis=(-2, -1))
+    if finite.all():
+        return np.linalg.eigvals(M)
+    out = np.full(M.shape[:-1], np.inf, dtype=complex)
+    out[finite] = np.linalg.eigvals(M[finite])
+    return out
 
 
 def root_modulus(lambdas, q) -> np.ndarray:
@@ -233,6 +246,6 @@ def run_stability(problem: Problem, lambdas) -> RunStability:
     return RunStability(
         lambdas=tuple(map(float, lam)), T=T, t=np.arange(problem.M) * T, q=q,
         margin=added, tracking=tracking,
-        spectral_radius=np.abs(np.linalg.eigvals(Phi)).max(axis=-1),
+        spectral_radius=np.abs(_eigvals(Phi)).max(axis=-1),
         physical_growth=np.exp(q.real).max(axis=-1),
         tol=run_tolerance(problem.M))

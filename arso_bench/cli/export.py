@@ -7,7 +7,7 @@ import shlex
 import sys
 
 from ..engine.validate import check_compiled
-from ..family import order_met
+from ..family import consistency, order_met
 from ..lookup import get_problem
 from . import parse
 from .operator_arg import add_operator_arguments, operator_in_family
@@ -74,7 +74,7 @@ def _print(card: dict, label: str, out: str) -> None:
     print(f"{card['problem']} ({card['variant']}), {label}, T = {card['T']:g} s, "
           f"N = {card['N']}: written to {out}/")
     print("lambda = " + ", ".join(repr(v) for v in card["lambdas"]))
-    print(f"sum(lambda) - 1 = {card['consistency']:.3g}; family {card['family']}")
+    print(f"sum(lambda) - 1 = {consistency(card['lambdas']):.3g}; family {card['family']}")
     print(order_met(card["lambdas"]).line())
     J = ", ".join(f"{s} {v:.4g}" if v is not None else f"{s} aborted"
                   for s, v in card["J"].items())

@@ -10,6 +10,7 @@ import numpy as np
 from ..engine.simulation import performance_index, simulate
 
 from ..analysis.ensemble import AGGREGATES
+from ..family import consistency
 from ..lookup import get_problem
 from ..optimize import optimize
 from . import parse
@@ -72,7 +73,7 @@ def run(args) -> int:
             "problem": problem.name, "optimizer": args.optimizer, "N": N, "seed": seed,
             "family": args.family,
             "lambdas": result.lambdas,
-            "consistency": math.fsum(result.lambdas) - 1 if result.lambdas else None,
+            "consistency": json_number(consistency(result.lambdas)) if result.lambdas else None,
             "all_aborted": math.isinf(result.score),
             "J": dict(zip(problem.state_names, map(json_number, J))),
             "score": json_number(result.score), "evaluations": result.evaluations,
@@ -87,7 +88,7 @@ def run(args) -> int:
           + (f" ({result.message})" if result.message else ""))
     print("lambda = " + (", ".join(repr(v) for v in result.lambdas) if result.lambdas else "-"))
     if result.lambdas:
-        print(f"sum(lambda) - 1 = {math.fsum(result.lambdas) - 1:.3g}")
+        print(f"sum(lambda) - 1 = {consistency(result.lambdas):.3g}")
     for p in paper:
         print(f"paper {p.label}: lambda = {', '.join(repr(v) for v in p.lambdas)} ({p.source})")
     print(render(["state", "J ours"] + [f"paper {p.label}" for p in paper],

@@ -2,13 +2,12 @@
 from __future__ import annotations
 
 import json
-import math
 
 import numpy as np
 
 from ..analysis.stability import real_axis_limit, root_modulus, run_stability
 from ..engine.evaluate import at_period
-from ..family import order_met
+from ..family import consistency, order_met
 from ..lookup import get_problem
 from .operator_arg import lambda_operator
 from . import parse
@@ -111,7 +110,7 @@ def _print(r: dict, result) -> None:
     mu = complex(*r["worst_mu"])
     print(f"{r['problem']} ({r['variant']}), {r['operator']} "
           f"{', '.join(repr(v) for v in r['lambdas'])}, T = {r['T']:g} s, "
-          f"sum(lambda) - 1 = {math.fsum(r['lambdas']) - 1:.3g}"
+          f"sum(lambda) - 1 = {consistency(r['lambdas']):.3g}"
           + ("" if r["family"] == "free" else f", in family {r['family']}"))
     print(order_met(r["lambdas"]).line())
     print(f"test equation: stable on the real axis for {fmt(r['real_axis_limit'], 6)} "

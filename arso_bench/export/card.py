@@ -17,7 +17,7 @@ import numpy as np
 from .. import __version__
 from ..engine.simulation import performance_index
 from ..engine.validate import validate
-from ..family import order_met
+from ..family import consistency, order_met
 from ..index import J_scale, score
 from ..problem import Problem
 
@@ -39,7 +39,7 @@ def operator_card(problem: Problem, lambdas, command: str, files: list[str],
         "inputs": list(problem.inputs),
         "J": {s: _number(v) for s, v in zip(problem.state_names, J)},
         "score": _number(float(score(J, J_scale(problem)))),
-        "consistency": math.fsum(lam) - 1.0,
+        "consistency": _number(consistency(lam)),
         "family": family,
         "order_conditions": order_met(lam).as_dict(),
         "stability": _stability(problem, lam),
