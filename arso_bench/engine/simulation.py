@@ -85,7 +85,8 @@ def simulate(problem: Problem | str, lambdas) -> np.ndarray:
 def performance_index(problem: Problem | str, lambdas) -> np.ndarray:
     """The vector index J: shape (n,) for lambdas (N,), (B, n) for lambdas (B, N).
 
-    Aborted trials give +inf in every component.
+    Aborted trials give +inf in every component; a NaN or infinite coefficient is refused
+    (ValueError), since no run of it could be told from an aborted one.
     """
     problem = _as_problem(problem)
     g = grid(problem)
