@@ -35,7 +35,7 @@ import numpy as np
 from .engine.simulation import grid, performance_index
 from .family import Family, order_family
 from .index import J_scale, _dominates, score
-from .operators import all_finite
+from .operators import all_finite, non_finite_rows
 from .problem import Problem
 
 
@@ -64,7 +64,7 @@ def _finite(lam: np.ndarray, theta: np.ndarray) -> np.ndarray:
     the method that proposed it, raised before it is charged: kept as the best so far it
     would be the run's answer."""
     if not all_finite(lam):
-        first = np.atleast_2d(theta)[~np.isfinite(np.atleast_2d(lam)).all(axis=1)][0]
+        first = np.atleast_2d(theta)[non_finite_rows(lam)][0]
         raise ValueError(f"a candidate must be finite: the method proposed parameters "
                          f"{first.tolist()}")
     return lam

@@ -105,6 +105,11 @@ def all_finite(a: np.ndarray) -> bool:
     return all(map(math.isfinite, a.tolist())) if a.ndim == 1 else bool(np.isfinite(a).all())
 
 
+def non_finite_rows(a: np.ndarray) -> np.ndarray:
+    """Which candidates of ``a`` (N,) or (B, N) hold a NaN or inf: a mask of shape (1,) or (B,)."""
+    return ~np.isfinite(np.atleast_2d(a)).all(axis=1)
+
+
 def as_lambdas(lambdas) -> np.ndarray:
     """Finite coefficients as float64 of shape (N,) or (B, N), N >= 1, or a ValueError (a NaN
     operator is no operator whose run diverged: its J would read as an aborted trial)."""
@@ -112,7 +117,6 @@ def as_lambdas(lambdas) -> np.ndarray:
     if lam.ndim not in (1, 2) or lam.shape[-1] < 1:
         raise ValueError(f"lambdas must have shape (N,) or (B, N) with N >= 1, got {lam.shape}")
     if not all_finite(lam):
-        rows = lam.reshape(-1, lam.shape[-1])
-        first = rows[~np.isfinite(rows).all(axis=1)][0]
+        first = np.atleast_2d(lam)[non_finite_rows(lam)][0]
         raise ValueError(f"lambdas must be finite, got {first.tolist()}")
     return lam
