@@ -34,7 +34,8 @@ import numpy as np
 
 from .engine.simulation import grid, performance_index
 from .family import Family, order_family
-from .index import J_scale, _dominates, score
+from .linear.screen import stability_screen
+from .scoring import J_scale, _dominates, score
 from .operators import all_finite, non_finite_rows
 from .problem import Problem
 
@@ -104,7 +105,7 @@ class Objective:
     vector_rule : bool
         Keep the best by the paper's dominance rule (vector-valued methods) instead of by score.
     screen : bool
-        Reject candidates that :mod:`arso_bench.analysis.screen` predicts unstable before
+        Reject candidates that :mod:`arso_bench.linear.screen` predicts unstable before
         the method sees them: J = +inf, no evaluation charged, ``screened`` counts them. So
         that a method proposing only such candidates still ends, at most SCREEN_LIMIT per unit
         of budget are screened, then BudgetExhausted is raised (ours). Each is simulated
@@ -155,8 +156,6 @@ class Objective:
         self.audit_seconds = self.audit_cpu_seconds = 0.0
         self._screen = None
         if screen:
-            from .analysis.screen import stability_screen
-
             self._screen = stability_screen(problem)
         self.best_lambdas: np.ndarray | None = None
         self.best_J: np.ndarray | None = None

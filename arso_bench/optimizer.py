@@ -10,7 +10,7 @@ Implementer contract (what a plugin, built-in or third-party, does):
    ``UNIVERSAL_OPTIONS`` are accepted by every optimizer and handled by this base class
    (they are attributes, not entries of ``self.options``): ``screen_unstable`` makes
    ``objective`` reject candidates predicted unstable before simulating them (a heuristic,
-   :mod:`arso_bench.analysis.screen`: it also rejects candidates that would run).
+   :mod:`arso_bench.linear.screen`: it also rejects candidates that would run).
 3. Implement ``_run(self, objective, start, rng)``: search through ``objective`` only
    (``vector``, ``score``, ``batch``, ``score_and_gradient``), draw randomness only from
    ``rng`` (a numpy Generator; seed other libraries from it), and return normally when the
@@ -36,6 +36,7 @@ from typing import Any, ClassVar
 
 import numpy as np
 
+from .engine.validate import check_compiled, require_symbolic
 from .objective import BudgetExhausted, Objective, TracePoint
 
 
@@ -146,8 +147,6 @@ class Optimizer:
         start) over ``family`` (default free); a ProblemError if the compiled rhs disagrees
         with the Python one, or for a gradient method on a problem whose rhs cannot be traced
         symbolically."""
-        from .engine.validate import check_compiled, require_symbolic
-
         check_compiled(problem)
         if self.uses_gradient:
             require_symbolic(problem, f"{self.name} (exact gradients)")

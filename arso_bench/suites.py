@@ -29,7 +29,7 @@ class Suite:
     name : str
         Stable kebab-case name.
     cells : sequence of (str, sequence of int)
-        Problem instances (``NAME[:VARIANT][@T]``, see :mod:`arso_bench.lookup`), each with the
+        Problem instances (``NAME[:VARIANT][@T]``, see :mod:`arso_bench.registry`), each with the
         values of N it is run at.
     per_N, fixed : int
         The budget rule, budget(N) = fixed + per_N * N.

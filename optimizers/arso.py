@@ -3,7 +3,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from arso_bench.index import dominates, score
+from arso_bench.scoring import dominates, score
 from arso_bench.optimizer import OptionError, Optimizer
 
 # Eq. (8): m = l(j)/2 + l(j-1)/4 + l(j-2)/8 + l(j-3)/16 + l(j-4)/16, history newest first.
@@ -23,7 +23,7 @@ class ARSO(Optimizer):
     - Eq. (6): ``dlambda_i = mu_i + sqrt(3 sigma_i^2) (2 RND - 1)``, a fresh uniform RND per
       parameter.
     - A trial succeeds iff J dominates J* (every J_i <= J*_i, one strictly,
-      :func:`arso_bench.index.dominates`). An aborted trial (J = +inf) is a failure; a failure
+      :func:`arso_bench.scoring.dominates`). An aborted trial (J = +inf) is a failure; a failure
       changes nothing. (By the same rule any finite trial beats an aborted start.)
     - Eqs. (7), (8): after a success the last five best-to-date points l(j), ..., l(j-4),
       newest first, give ``mu = lambda* - (l(j)/2 + l(j-1)/4 + l(j-2)/8 + l(j-3)/16 +

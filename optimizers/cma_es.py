@@ -3,7 +3,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from arso_bench.index import score
+from arso_bench.scoring import score
 from arso_bench.optimizer import Optimizer, OptionError, Termination
 
 from .penalty import finite

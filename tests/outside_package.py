@@ -111,11 +111,11 @@ def write(directory: pathlib.Path) -> dict:
 
 def install(directory: pathlib.Path, monkeypatch) -> None:
     """Make the package visible to this process, as a fresh process would see it."""
-    import arso_bench.lookup
+    import arso_bench.registry
     from arso_bench.plugins import Registry
 
     write(directory)
     monkeypatch.syspath_prepend(str(directory))
-    monkeypatch.setattr(arso_bench.lookup, "problems", Registry("arso_bench.problems", "problem"))
-    monkeypatch.setattr(arso_bench.lookup, "_problems", {})
+    monkeypatch.setattr(arso_bench.registry, "problems", Registry("arso_bench.problems", "problem"))
+    monkeypatch.setattr(arso_bench.registry, "_problems", {})
     sys.modules.pop(MODULE, None)

@@ -41,9 +41,9 @@ def test_result_success_flag():
 
 
 def test_score_and_success_rule_are_exported():
-    from arso_bench import index
-    assert arso_bench.score is index.score and arso_bench.dominates is index.dominates
-    assert arso_bench.J_scale is index.J_scale
+    from arso_bench import scoring
+    assert arso_bench.score is scoring.score and arso_bench.dominates is scoring.dominates
+    assert arso_bench.J_scale is scoring.J_scale
 
 
 def test_schumer_steiglitz_patience_replaces_M():

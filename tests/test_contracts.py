@@ -11,8 +11,8 @@ import pytest
 from arso_bench import (Problem, State, adams_bashforth, get_problem, performance_index,
                         reference)
 from arso_bench.harness.plan import ENTROPY, RunSpec, canonical, frozen_options, plan, seeds
-from arso_bench.index import dominates, score
-from arso_bench.report import stats
+from arso_bench.scoring import dominates, score
+from arso_bench.report import runtimes
 
 # Adams-Bashforth, newest first (Hairer, Norsett, Wanner I, Table III.1.1).
 AB = {1: [Fraction(1)],
@@ -101,7 +101,7 @@ def test_reference_is_rk4_at_T_over_ten():
         R5 ** (5 * np.arange(7)), rel=1e-14)
 
 
-# report/stats on hand-made records
+# report/runtimes on hand-made records
 
 def _record(run_id, optimizer, seed, score_, J, N=2, options=None, status="budget"):
     return {"run_id": run_id, "problem": "p", "optimizer": optimizer, "options": options or {},
@@ -113,43 +113,43 @@ def test_label_and_groups():
     a = _record("a", "arso", 2, -1.0, [1, 1])
     b = _record("b", "arso", 1, -1.0, [1, 1])
     c = _record("c", "arso", 1, -1.0, [1, 1], options={"rule": "score", "F": 5})
-    assert stats.label(c) == "arso[F=5,rule=score]" and stats.label(a) == "arso"
-    g = stats.groups([a, c, b])
+    assert runtimes.label(c) == "arso[F=5,rule=score]" and runtimes.label(a) == "arso"
+    g = runtimes.groups([a, c, b])
     assert list(g) == [("p", "arso", 2), ("p", "arso[F=5,rule=score]", 2)]
     assert [r["run_id"] for r in g[("p", "arso", 2)]] == ["b", "a"]
 
 
 def test_runtime_and_curve():
-    trace = stats.as_arrays({"evaluations": [1, 4, 9], "score": [None, -0.5, -2.0]})
+    trace = runtimes.as_arrays({"evaluations": [1, 4, 9], "score": [None, -0.5, -2.0]})
     assert trace["score"][0] == np.inf
-    assert stats.runtime(trace, -0.5) == 4.0 and stats.runtime(trace, -0.6) == 9.0
-    assert stats.runtime(trace, -2.5) == math.inf and stats.runtime(None, 0.0) == math.inf
-    assert stats.runtime(trace, math.inf) == math.inf
-    c = stats.curve(trace, np.array([0, 1, 3, 4, 8, 9, 100]))
+    assert runtimes.runtime(trace, -0.5) == 4.0 and runtimes.runtime(trace, -0.6) == 9.0
+    assert runtimes.runtime(trace, -2.5) == math.inf and runtimes.runtime(None, 0.0) == math.inf
+    assert runtimes.runtime(trace, math.inf) == math.inf
+    c = runtimes.curve(trace, np.array([0, 1, 3, 4, 8, 9, 100]))
     assert np.isnan(c[0]) and list(c[1:]) == [np.inf, np.inf, -0.5, -0.5, -2.0, -2.0]
-    assert np.isnan(stats.curve(None, np.array([1]))).all()
+    assert np.isnan(runtimes.curve(None, np.array([1]))).all()
 
 
 def test_quartiles_take_the_lower_value():
-    assert stats.quartiles([4.0, 1.0, 3.0, 2.0]) == (1.0, 2.0, 3.0)
-    assert stats.quartiles([1.0, 2.0, math.inf]) == (1.0, 2.0, 2.0)
-    assert all(math.isnan(q) for q in stats.quartiles([]))
+    assert runtimes.quartiles([4.0, 1.0, 3.0, 2.0]) == (1.0, 2.0, 3.0)
+    assert runtimes.quartiles([1.0, 2.0, math.inf]) == (1.0, 2.0, 2.0)
+    assert all(math.isnan(q) for q in runtimes.quartiles([]))
 
 
 def test_front_uses_the_strict_rule():
     recs = [_record("a", "x", 1, 0, [1.0, 2.0]), _record("b", "x", 2, 0, [1.0, 2.0]),
             _record("c", "x", 3, 0, [2.0, 1.0]), _record("d", "x", 4, 0, [2.0, 2.0]),
             _record("e", "x", 5, 0, None), _record("f", "x", 6, 0, [None, 1.0])]
-    assert stats.front(recs) == {"a", "b", "c"}  # equal J do not dominate each other
+    assert runtimes.front(recs) == {"a", "b", "c"}  # equal J do not dominate each other
 
 
 def test_summary_row_by_hand():
     recs = [_record("a", "x", 1, -1.0, [1.0, 1.0]), _record("b", "x", 2, -0.95, [1.0, 2.0]),
             _record("c", "x", 3, None, None, status="error"),
             _record("d", "y", 1, -0.5, [0.5, 3.0])]
-    traces = {"a": stats.as_arrays({"evaluations": [1, 5], "score": [0.0, -1.0]}),
-              "b": stats.as_arrays({"evaluations": [2, 8], "score": [0.0, -0.95]})}
-    rows = {r["optimizer"]: r for r in stats.summary(recs, traces)}
+    traces = {"a": runtimes.as_arrays({"evaluations": [1, 5], "score": [0.0, -1.0]}),
+              "b": runtimes.as_arrays({"evaluations": [2, 8], "score": [0.0, -0.95]})}
+    rows = {r["optimizer"]: r for r in runtimes.summary(recs, traces)}
     x, y = rows["x"], rows["y"]
     assert x["runs"] == 3 and x["errors"] == 1 and x["best_known"] == -1.0
     assert (x["score_q25"], x["score_median"], x["score_q75"]) == (-1.0, -0.95, -0.95)
@@ -166,7 +166,7 @@ def test_summary_row_by_hand():
 
 
 def test_J_scale_is_forward_difference_and_one_where_that_is_zero():
-    from arso_bench.index import J_scale
+    from arso_bench.scoring import J_scale
     p = Problem("decay-still", (State("x"), State("c")), lambda x, u: (-x[0], 0.0),
                 lambda t: (0.0,), x0=(1.0, 2.0), T=0.5, horizon=3.0)
     fd = performance_index(p, [1.0])
@@ -175,7 +175,7 @@ def test_J_scale_is_forward_difference_and_one_where_that_is_zero():
 
 
 def test_J_scale_of_an_aborted_forward_difference_is_one():
-    from arso_bench.index import J_scale
+    from arso_bench.scoring import J_scale
     stiff = Problem("stiff", (State("x", bound=100.0),), lambda x, u: (-10.0 * x[0],),
                     lambda t: (0.0,), x0=(1.0,), T=0.5, horizon=3.0)
     assert np.isinf(performance_index(stiff, [1.0])).all()  # fd multiplies x by -4 per step
@@ -225,7 +225,7 @@ def test_as_lambdas_shapes():
     ([[1.5, -0.5], [1.4, -0.4], [np.inf, 0.0], [np.nan, 1.0]], r"\[inf, 0.0\]")])
 def test_a_non_finite_operator_is_refused_naming_its_first_bad_row_not_scored_aborted(bad, first):
     # J = +inf means a run that left its bounds; a NaN operator has no run to speak of.
-    from arso_bench.analysis.stability import run_stability
+    from arso_bench.linear.stability import run_stability
     from arso_bench.engine.trajectory import run
 
     p = get_problem("oscillator")
@@ -238,21 +238,21 @@ def test_a_non_finite_operator_is_refused_naming_its_first_bad_row_not_scored_ab
 
 
 def test_quartiles_exact_percentiles_and_ecdf_targets():
-    assert stats.quartiles(np.arange(101.0)) == (25.0, 50.0, 75.0)
-    assert len(stats.quartiles([])) == 3
-    d = np.array(stats.ECDF_DISTANCES)
+    assert runtimes.quartiles(np.arange(101.0)) == (25.0, 50.0, 75.0)
+    assert len(runtimes.quartiles([])) == 3
+    d = np.array(runtimes.ECDF_DISTANCES)
     assert len(d) == 10 and d[0] == 1.0 and d[-1] == pytest.approx(1e-3, rel=1e-12)
     assert d[1:] / d[:-1] == pytest.approx(np.full(9, 10 ** (-1 / 3)), rel=1e-12)
-    assert stats.DISTANCES == (1.0, 0.1, 0.01)
+    assert runtimes.DISTANCES == (1.0, 0.1, 0.01)
 
 
 def test_best_known_is_the_lowest_score_and_within_d_includes_the_boundary():
     recs = [_record("a", "x", 1, -0.5, [1.0, 1.0]), _record("b", "x", 2, -1.0, [1.0, 1.0]),
             _record("c", "x", 3, 0.0, [2.0, 2.0])]
-    assert stats.best_known(recs)[("p", 2)]["run_id"] == "b"
+    assert runtimes.best_known(recs)[("p", 2)]["run_id"] == "b"
     tie = recs + [_record("d", "y", 1, -1.0, [1.0, 1.0])]
-    assert stats.best_known(tie)[("p", 2)]["run_id"] == "b"  # a tie keeps the first stored
-    [row] = stats.summary(recs, {})
+    assert runtimes.best_known(tie)[("p", 2)]["run_id"] == "b"  # a tie keeps the first stored
+    [row] = runtimes.summary(recs, {})
     assert row["best_known"] == -1.0
     assert row["share_within_1"] == 1.0  # c is exactly 1 decade from the best
     assert row["share_within_0.1"] == pytest.approx(1 / 3)

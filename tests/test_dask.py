@@ -4,7 +4,11 @@ import logging
 
 from distributed import LocalCluster
 
-from arso_bench.harness import DaskExecutor, Store, sweep
+from arso_bench.harness.executors import DaskExecutor
+
+from arso_bench.harness.store import Store
+
+from arso_bench.harness.sweep import sweep
 
 from test_harness import BAD, comparable, comparable_trace, local_store, read_lines, small_plan
 

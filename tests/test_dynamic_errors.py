@@ -33,7 +33,7 @@ from arso_bench.cli.main import main
 from arso_bench.engine.evaluate import operator_J
 from arso_bench.engine.realtime import RK4_HELD, realtime_J, trajectory
 from arso_bench.engine.simulation import grid
-from arso_bench.lookup import get_problem
+from arso_bench.registry import get_problem
 from arso_bench.operators import get_operator
 
 GAMMA = [Fraction(1, 2), Fraction(5, 12), Fraction(3, 8), Fraction(251, 720),

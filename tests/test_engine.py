@@ -210,7 +210,7 @@ def _pendulum(x, u):
 
 def test_symbolic_path_takes_numpy_ufuncs_silently_and_scores_as_the_index():
     from arso_bench.engine.symbolic import score_gradient, score_hessian
-    from arso_bench.index import score
+    from arso_bench.scoring import score
 
     p = Problem("pendulum", (State("a"), State("w")), _pendulum, lambda t: (np.sin(t),),
                 x0=(0.5, 0.0), T=0.25, horizon=5.0)

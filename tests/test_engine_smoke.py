@@ -1,7 +1,7 @@
 import numpy as np
 
 from arso_bench import adams_bashforth, performance_index
-from arso_bench.lookup import get_problem
+from arso_bench.registry import get_problem
 
 
 def test_oscillator_three_operators_ordered():

@@ -7,8 +7,8 @@ import pytest
 from arso_bench.analysis.ensemble import EnsembleObjective, aggregate, robust_tune
 from arso_bench.cli.main import main
 from arso_bench.engine.simulation import performance_index
-from arso_bench.index import J_scale, score
-from arso_bench.lookup import get_problem
+from arso_bench.scoring import J_scale, score
+from arso_bench.registry import get_problem
 from arso_bench.plugins import PluginError
 from arso_bench.objective import Objective
 

@@ -11,8 +11,8 @@ import pytest
 import outside_package
 from arso_bench import simulate
 from arso_bench.analysis.abort import explain_abort, largest_stable_T
-from arso_bench.analysis.stability import run_stability, run_tolerance, split_margin
-from arso_bench.lookup import get_problem
+from arso_bench.linear.stability import run_stability, run_tolerance, split_margin
+from arso_bench.registry import get_problem
 
 # The motor of outside_package: A = [[-R/L, -K/L], [K/J, -b/J]] = [[-1000, -50], [500, -0.1]].
 MU_FAST = (-1000.1 - np.sqrt(1000.1 ** 2 - 4 * (100.0 + 25000.0))) / 2  # -974.34 1/s

@@ -18,8 +18,8 @@ from arso_bench.export.check import CHECK_RTOL, check
 from arso_bench.harness.plan import RunSpec
 from arso_bench.harness.record import execute
 from arso_bench.harness.store import Store
-from arso_bench.lookup import get_problem
-from arso_bench.report.stats import summary
+from arso_bench.registry import get_problem
+from arso_bench.report.runtimes import summary
 
 ARSO2 = (1.50358, -0.503)  # Beale & Cook 1978, Table 1a, column ARSO-2
 AB3 = (23 / 12, -16 / 12, 5 / 12)  # no short decimal form: full precision matters

@@ -6,9 +6,9 @@ import pytest
 
 from arso_bench.cli.main import main
 from arso_bench.family import get_family, order_conditions
-from arso_bench.harness import RunSpec
+from arso_bench.harness.plan import RunSpec
 from arso_bench.harness.record import execute
-from arso_bench.lookup import get_problem
+from arso_bench.registry import get_problem
 from arso_bench.objective import Objective
 from arso_bench.operators import adams_bashforth
 

@@ -15,10 +15,13 @@ import pytest
 
 from arso_bench import list_optimizers
 from arso_bench.cli.main import main
-from arso_bench.harness import LocalExecutor, RunSpec, Store, StoreError, plan, seeds, sweep
+from arso_bench.harness.executors import LocalExecutor
+from arso_bench.harness.plan import RunSpec, plan, seeds
+from arso_bench.harness.store import Store, StoreError
+from arso_bench.harness.sweep import sweep
 from arso_bench.harness.executors import work
 from arso_bench.harness.record import CIRCUMSTANTIAL
-from arso_bench.report import build
+from arso_bench.report.build import build
 
 # Two registered methods; a second configuration of ARSO stands in while it is the only one.
 OPTIMIZERS = [("arso", {}), ("nelder-mead", {})] if "nelder-mead" in list_optimizers() else \

@@ -61,7 +61,7 @@ def test_the_cache_switch_reaches_numba(tmp_path, monkeypatch):
 
 
 def test_importing_the_package_and_its_cli_does_not_import_numba():
-    code = ("import sys, arso_bench, arso_bench.index, arso_bench.analysis.screen, "
+    code = ("import sys, arso_bench, arso_bench.scoring, arso_bench.linear.screen, "
             "arso_bench.analysis.hypervolume, arso_bench.cli.main; "
             "print('numba' in sys.modules)")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,

@@ -8,7 +8,7 @@ from arso_bench.analysis.abort import explain_abort
 from arso_bench.engine.naive import naive_J
 from arso_bench.engine.realtime import METHODS, realtime_J
 from arso_bench.engine.steppers import milne_reynolds, rk4_at_T
-from arso_bench.index import dominates
+from arso_bench.scoring import dominates
 
 
 def _still(t):

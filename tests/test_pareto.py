@@ -10,7 +10,7 @@ from arso_bench.analysis.final_points import final_points, read_runs
 from arso_bench.analysis.hypervolume import hypervolume
 from arso_bench.analysis.improvement import dominance_margin, uniform_improvement
 from arso_bench.analysis.nondominated import dominated_by, nondominated
-from arso_bench.analysis.objectives import log_J_function
+from arso_bench.analysis.normalised_objectives import log_J_function
 from arso_bench.analysis.pareto import (ADAMS_BASHFORTH_2, FORWARD_DIFFERENCE, pareto_set,
                                         simplex_lattice)
 from arso_bench.cli.main import main

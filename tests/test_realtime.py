@@ -11,7 +11,7 @@ from arso_bench.engine.evaluate import operator_J
 from arso_bench import Problem, State
 from arso_bench.engine.realtime import METHODS, RK4_HELD, realtime_J, trajectory
 from arso_bench.engine.simulation import grid
-from arso_bench.lookup import get_problem
+from arso_bench.registry import get_problem
 from arso_bench.operators import get_operator
 
 

@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 from arso_bench.report import compare, ert, profiles, ranking, uncertainty
-from arso_bench.report.stats import as_arrays
+from arso_bench.report.runtimes import as_arrays
 
 
 def run(run_id, optimizer, N, evaluations, seed=0, score=None, problem="toy", cpu=None):

@@ -7,7 +7,7 @@ run with their authors' settings must end within 0.05 decades of them.
 """
 import pytest
 
-from arso_bench.harness import plan
+from arso_bench.harness.plan import plan
 from arso_bench.harness.record import execute
 
 BEST_KNOWN = {2: -1.2551, 4: -1.5074}

@@ -9,7 +9,7 @@ import pytest
 from arso_bench import Problem, reference, simulate
 from arso_bench.engine.reference import rk4_reference
 from arso_bench.engine.trajectory import _period, run, with_input
-from arso_bench.lookup import get_problem
+from arso_bench.registry import get_problem
 from arso_bench.problem import ProblemError
 
 AB2 = (1.5, -0.5)

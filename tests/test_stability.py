@@ -9,9 +9,9 @@ import pytest
 
 from arso_bench import (BudgetExhausted, Objective, OptionError, adams_bashforth, get_optimizer,
                         get_problem, list_optimizers, optimize, performance_index)
-from arso_bench.analysis.linearisation import eigenvalues, jacobians, transition_matrix
-from arso_bench.analysis.screen import stability_screen
-from arso_bench.analysis.stability import (boundary_locus, real_axis_limit, root_modulus,
+from arso_bench.linear.linearisation import eigenvalues, jacobians, transition_matrix
+from arso_bench.linear.screen import stability_screen
+from arso_bench.linear.stability import (boundary_locus, real_axis_limit, root_modulus,
                                            run_stability)
 from arso_bench.engine import simulation
 from arso_bench.plugins import PluginError

@@ -5,11 +5,11 @@ import numpy as np
 import pytest
 
 from arso_bench import get_problem, list_optimizers
-from arso_bench.harness import plan_suite
+from arso_bench.harness.plan import plan_suite
 from arso_bench.harness.plan import RunSpec, seeds
 from arso_bench.harness.record import execute
 from arso_bench.inputs import RandomInput, smooth_random
-from arso_bench.lookup import get_suite, list_problems, list_suites, split_instance
+from arso_bench.registry import get_suite, list_problems, list_suites, split_instance
 from arso_bench.plugins import PluginError
 from arso_bench.suites import Suite, SuiteError
 

@@ -17,9 +17,12 @@ import pytest
 from distributed import Client, LocalCluster
 
 from arso_bench.cli.main import main
-from arso_bench.harness import DaskExecutor, LocalExecutor, RunSpec, Store, StoreError, sweep
+from arso_bench.harness.executors import DaskExecutor, LocalExecutor
+from arso_bench.harness.plan import RunSpec
+from arso_bench.harness.store import Store, StoreError
+from arso_bench.harness.sweep import sweep
 from arso_bench.harness.record import failed
-from arso_bench.report import build
+from arso_bench.report.build import build
 
 from test_harness import BAD, comparable, comparable_trace, local_store, read_lines, small_plan
 

@@ -3,9 +3,9 @@ counts the reasons, so that a converged method and one that gave up are told apa
 import numpy as np
 import pytest
 
-from arso_bench.lookup import get_problem
+from arso_bench.registry import get_problem
 from arso_bench.objective import Objective
-from arso_bench.optimize import optimize
+from arso_bench.api import optimize
 from arso_bench.optimizer import Optimizer, Termination
 from arso_bench.report.build import _endings
 

@@ -3,7 +3,7 @@ import importlib
 import subprocess
 import sys
 
-import arso_bench.lookup
+import arso_bench.registry
 from arso_bench import list_optimizers, optimize
 from arso_bench.plugins import Registry
 
@@ -106,7 +106,7 @@ def test_installed_plugin_is_found_and_runs_and_uninstalls(tmp_path, monkeypatch
     try:
         importlib.invalidate_caches()
         # The registry caches what it discovered: look again, as a new process would.
-        monkeypatch.setattr(arso_bench.lookup, "optimizers",
+        monkeypatch.setattr(arso_bench.registry, "optimizers",
                             Registry("arso_bench.optimizers", "optimizer"))
         assert NAME in list_optimizers() and "arso" in list_optimizers()
         r = optimize("oscillator", NAME, 2, seed=0, budget=400, options={"s": 0.2})

@@ -9,10 +9,10 @@ import pytest
 
 import outside_package
 from arso_bench import Problem, State, optimize
-from arso_bench.analysis.stability import run_stability
+from arso_bench.linear.stability import run_stability
 from arso_bench.engine import validate as V
 from arso_bench.engine.compiled import kernels
-from arso_bench.lookup import get_problem
+from arso_bench.registry import get_problem
 from arso_bench.problem import ProblemError
 
 UNTRACEABLE = {"vdp-mathsin": "folds to a constant", "vdp-branch": "truth value",

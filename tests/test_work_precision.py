@@ -8,7 +8,7 @@ import pytest
 from arso_bench import get_problem
 from arso_bench.analysis.work_precision import front, work_precision
 from arso_bench.cli.main import main
-from arso_bench.index import J_scale
+from arso_bench.scoring import J_scale
 
 
 @pytest.fixture(scope="module")

@@ -19,7 +19,7 @@ import numpy as np
 from ..engine.validate import validate
 from ..operators import OPERATORS
 from ..problem import Problem
-from .stability import run_tolerance, split_margin
+from ..linear.stability import run_tolerance, split_margin
 
 # The named lambda-operators whose largest stable T is reported.
 NAMED = ("fd", "delayed-tustin", "ab2", "ab3", "ab4")
@@ -151,8 +151,8 @@ def explain_abort(problem: Problem, lambdas, X: np.ndarray) -> Abort | None:
     if not v.symbolic:
         return Abort(k * problem.T, problem.state_names[i], value, bound, None, None, None,
                      None, {}, v.reason)
-    from .linearisation import eigenvalues
-    from .stability import root_modulus, run_stability
+    from ..linear.linearisation import eigenvalues
+    from ..linear.stability import root_modulus, run_stability
 
     r = run_stability(problem, lambdas)
     kw, iw = r.worst

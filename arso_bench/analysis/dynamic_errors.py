@@ -181,7 +181,7 @@ def problem_modes(problem) -> np.ndarray:
     """q = mu T of the problem's Jacobian at its first sample, one per mode (of a complex
     pair, the one with Im > 0), fastest first. Modes with mu = 0 (pure integrators, such as
     range) are left out: there z = 1 is every method's exact root and e is undefined."""
-    from .linearisation import eigenvalues  # CasADi: only for this table
+    from ..linear.linearisation import eigenvalues  # CasADi: only for this table
 
     q = eigenvalues(problem)[0] * problem.T
     q = q[(np.abs(q) > 1e-12) & (q.imag >= 0)]

@@ -12,7 +12,7 @@ input p and state i, and the optimizer sees
 The shared score uses the same aggregate of forward difference's J as its unit. Held-out
 inputs are judged as ``generalize`` does.
 
-Inputs are any variant of the problem (:mod:`arso_bench.lookup`): its own (``input2``), a
+Inputs are any variant of the problem (:mod:`arso_bench.registry`): its own (``input2``), a
 seeded random history (``random-SEED``) or its default input warped by seeded factors
 (``scaled-SEED``, :mod:`arso_bench.inputs`).
 
@@ -25,8 +25,8 @@ from __future__ import annotations
 import numpy as np
 
 from ..engine.simulation import grid
-from ..index import J_scale
-from ..lookup import get_optimizer, get_problem
+from ..scoring import J_scale
+from ..registry import get_optimizer, get_problem
 from ..objective import Objective
 
 AGGREGATES = ("worst", "rms", "stack")

@@ -23,11 +23,11 @@ from pathlib import Path
 import numpy as np
 
 from ..engine.simulation import performance_index
-from ..index import J_scale
-from ..lookup import get_problem
+from ..scoring import J_scale
+from ..registry import get_problem
 from ..problem import Problem
 from .hypervolume import hypervolume
-from .objectives import normalised
+from .normalised_objectives import normalised
 
 
 REQUIRED = frozenset({"problem", "optimizer", "N", "seed", "status", "lambdas", "J"})

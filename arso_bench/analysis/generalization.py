@@ -15,8 +15,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..engine.simulation import performance_index
-from ..lookup import get_problem
-from ..optimize import optimize
+from ..registry import get_problem
+from ..api import optimize
 
 
 @dataclass(frozen=True)

@@ -23,7 +23,7 @@ import numpy as np
 
 from ..engine.simulation import performance_index
 from ..problem import Problem
-from .objectives import normalised
+from .normalised_objectives import normalised
 
 
 def dominance_margin(f, F) -> float:
@@ -48,7 +48,7 @@ def uniform_improvement(problem: Problem, log_J, lambdas, J_fd) -> tuple[float, 
     ----------
     problem : Problem
     log_J : casadi.Function
-        From :func:`arso_bench.analysis.objectives.log_J_function`.
+        From :func:`arso_bench.analysis.normalised_objectives.log_J_function`.
     lambdas : array_like, shape (N,)
     J_fd : ndarray, shape (n,)
 

@@ -41,11 +41,11 @@ from math import comb
 import numpy as np
 
 from ..engine.simulation import performance_index
-from ..index import J_scale
+from ..scoring import J_scale
 from ..problem import Problem
 from .improvement import uniform_improvement
 from .nondominated import nondominated
-from .objectives import log_J_function, normalised
+from .normalised_objectives import log_J_function, normalised
 
 FORWARD_DIFFERENCE = np.array([1.0, 0.0])
 ADAMS_BASHFORTH_2 = np.array([1.5, -0.5])

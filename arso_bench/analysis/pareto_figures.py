@@ -16,7 +16,7 @@ import numpy as np
 from ..engine.simulation import performance_index
 from ..problem import Problem
 from .final_points import FinalPoints
-from .objectives import normalised
+from .normalised_objectives import normalised
 from .pareto import ADAMS_BASHFORTH_2, FORWARD_DIFFERENCE, ParetoSet
 
 # Forward difference and Adams-Bashforth 2 own the triangle and the star.

@@ -4,7 +4,7 @@ Each seed runs the optimizer twice from the same start with the same budget, onc
 universal option ``screen_unstable`` and once without. Per run: evaluations spent,
 candidates screened, the best score, and the evaluations at which the best so far first
 reached each target score (None if it never did). The targets are scores, decades better (<0)
-or worse than forward difference (:mod:`arso_bench.index`); the defaults 0, -0.5 and -1 are
+or worse than forward difference (:mod:`arso_bench.scoring`); the defaults 0, -0.5 and -1 are
 ours.
 """
 from __future__ import annotations
@@ -16,9 +16,9 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..engine.simulation import performance_index
-from ..optimize import optimize
+from ..api import optimize
 from ..problem import Problem
-from .screen import stability_screen
+from ..linear.screen import stability_screen
 
 TARGETS = (0.0, -0.5, -1.0)
 

@@ -14,7 +14,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 from matplotlib.ticker import MaxNLocator  # noqa: E402
 
-from .stability import RunStability, boundary_locus, root_modulus  # noqa: E402
+from ..linear.stability import RunStability, boundary_locus, root_modulus  # noqa: E402
 
 
 def _extent(lambdas, q: np.ndarray) -> tuple[float, float, float, float]:

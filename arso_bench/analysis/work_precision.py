@@ -7,7 +7,7 @@ own operating point and a factor of two either side.
 
 Cost is what a real-time simulator pays: derivative evaluations per second of simulated
 time, evals_per_step / T (1/T for a lambda-operator, 2/T for Milne-Reynolds, 4/T for RK4).
-Error is the shared score, mean_i log10(J_i / J_fd_i) (:mod:`arso_bench.index`), with ONE
+Error is the shared score, mean_i log10(J_i / J_fd_i) (:mod:`arso_bench.scoring`), with ONE
 scale for every T: J_fd is forward difference at the problem's own period, so that points at
 different T are comparable. Each J_i is kept as well.
 
@@ -45,12 +45,12 @@ import numpy as np
 from ..engine.evaluate import at_period, operator_J
 from ..engine.simulation import performance_index
 from ..family import conditions_of, get_family
-from ..index import J_scale, score
-from ..lookup import list_optimizers
+from ..scoring import J_scale, score
+from ..registry import list_optimizers
 from ..operators import REAL_TIME_NAMES, adams_bashforth, get_operator
-from ..optimize import optimize
+from ..api import optimize
 from ..problem import Problem, ProblemError
-from .screen import stability_screen
+from ..linear.screen import stability_screen
 
 PERIOD_FACTORS = (0.25, 0.5, 1.0, 2.0)
 PARAMS = (1, 2, 3, 4)

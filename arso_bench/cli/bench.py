@@ -11,8 +11,8 @@ import numpy as np
 from ..engine.naive import naive_J
 from ..engine.simulation import grid, performance_index
 from ..harness.costs import timed_us
-from ..lookup import get_problem, list_optimizers
-from ..optimize import optimize
+from ..registry import get_problem, list_optimizers
+from ..api import optimize
 from ..operators import adams_bashforth
 from . import parse
 from .family_arg import add_family_argument, family_for

@@ -7,7 +7,7 @@ import math
 
 from ..analysis.dynamic_errors import (lambda_method, method, mode_errors, problem_modes,
                                        summary)
-from ..lookup import get_problem
+from ..registry import get_problem
 from ..operators import REAL_TIME_NAMES
 from . import parse
 from .table import fmt, json_number, render

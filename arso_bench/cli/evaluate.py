@@ -7,7 +7,7 @@ import numpy as np
 
 from ..engine.evaluate import operator_J
 from ..engine.validate import check_compiled
-from ..lookup import get_problem
+from ..registry import get_problem
 from ..operators import Operator, get_operator
 from . import parse
 from .table import fmt, json_number, render

@@ -8,7 +8,7 @@ import sys
 
 from ..engine.validate import check_compiled
 from ..family import consistency, order_met
-from ..lookup import get_problem
+from ..registry import get_problem
 from . import parse
 from .operator_arg import add_operator_arguments, operator_in_family
 

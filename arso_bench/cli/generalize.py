@@ -4,7 +4,7 @@ from __future__ import annotations
 import json
 
 from ..analysis.generalization import generalize
-from ..lookup import get_problem
+from ..registry import get_problem
 from . import parse
 from .family_arg import add_family_argument, family_for
 from .table import fmt, json_number, render

@@ -2,7 +2,7 @@
 from __future__ import annotations
 
 from .. import plugins
-from ..lookup import describe_problem, get_optimizer, get_suite
+from ..registry import describe_problem, get_optimizer, get_suite
 
 NAME = "list"
 HELP = "list installed problems, optimizers and suites, and plugins that failed to load"

@@ -11,8 +11,8 @@ from ..engine.simulation import performance_index, simulate
 
 from ..analysis.ensemble import AGGREGATES
 from ..family import consistency
-from ..lookup import get_problem
-from ..optimize import optimize
+from ..registry import get_problem
+from ..api import optimize
 from . import parse
 from .family_arg import add_family_argument, family_for, in_family
 from .table import fmt, json_number, render

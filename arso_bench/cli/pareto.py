@@ -12,10 +12,10 @@ from ..analysis.final_points import final_points
 from ..analysis.hypervolume import hypervolume
 from ..analysis.improvement import dominance_margin, uniform_improvement
 from ..analysis.nondominated import dominated_by
-from ..analysis.objectives import log_J_function, normalised
+from ..analysis.normalised_objectives import log_J_function, normalised
 from ..analysis.pareto import ADAMS_BASHFORTH_2, pareto_set
 from ..engine.simulation import performance_index
-from ..lookup import get_problem
+from ..registry import get_problem
 from . import parse
 from .table import fmt, json_number, render
 

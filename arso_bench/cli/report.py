@@ -6,7 +6,7 @@ import sys
 import warnings
 from contextlib import contextmanager
 
-from ..harness import StoreError
+from ..harness.store import StoreError
 from . import parse
 from .table import render
 
@@ -60,7 +60,7 @@ def run(args) -> int:
         raise parse.UsageError("report: give a store, or --compare DIR1 DIR2 ..., not both")
     if args.compare is not None:
         return run_compare(args)
-    from ..report import build  # matplotlib: only for the commands that draw
+    from ..report.build import build  # matplotlib: only for the commands that draw
 
     try:
         with warnings_as_lines():

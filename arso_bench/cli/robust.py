@@ -15,9 +15,9 @@ import numpy as np
 
 from ..analysis.ensemble import EnsembleObjective, robust_tune
 from ..engine.simulation import performance_index
-from ..index import J_scale, score
-from ..lookup import get_problem
-from ..optimize import optimize
+from ..scoring import J_scale, score
+from ..registry import get_problem
+from ..api import optimize
 from . import parse
 from .table import fmt, json_number, render
 

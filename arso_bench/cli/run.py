@@ -10,9 +10,15 @@ import os
 import shlex
 import sys
 
-from ..harness import ExecutorError, Store, StoreError, executor, plan, plan_suite, sweep
+from ..harness.executors import ExecutorError, executor
+
+from ..harness.plan import plan, plan_suite
+
+from ..harness.store import Store, StoreError
+
+from ..harness.sweep import sweep
 from ..harness.plan import ENTROPY
-from ..lookup import get_optimizer, get_problem, get_suite, list_optimizers, list_problems
+from ..registry import get_optimizer, get_problem, get_suite, list_optimizers, list_problems
 from ..plugins import PluginError
 from . import parse
 from .family_arg import family_for, family_name
@@ -190,7 +196,7 @@ def _run_suite(args) -> int:
 
 
 def _sweep(args, specs, optimizers, problems, N, jobs) -> int:
-    from ..report import build  # matplotlib: only for the commands that draw
+    from ..report.build import build  # matplotlib: only for the commands that draw
 
     try:
         store = Store(args.out, writable=True)

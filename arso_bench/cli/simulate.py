@@ -8,7 +8,7 @@ from pathlib import Path
 import numpy as np
 
 from ..engine.validate import check_compiled
-from ..lookup import get_problem
+from ..registry import get_problem
 from . import parse
 from .operator_arg import add_operator_arguments, operator_in_family
 from .table import fmt, json_number, render

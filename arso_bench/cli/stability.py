@@ -5,10 +5,10 @@ import json
 
 import numpy as np
 
-from ..analysis.stability import real_axis_limit, root_modulus, run_stability
+from ..linear.stability import real_axis_limit, root_modulus, run_stability
 from ..engine.evaluate import at_period
 from ..family import consistency, order_met
-from ..lookup import get_problem
+from ..registry import get_problem
 from .operator_arg import lambda_operator
 from . import parse
 from .family_arg import add_family_argument, family_for, family_of, in_family
@@ -46,7 +46,7 @@ def add_arguments(parser):
 
 
 def run(args) -> int:
-    from ..lookup import get_optimizer
+    from ..registry import get_optimizer
 
     label, lambdas = _operator(args)
     family = (family_for if args.screen_effect else family_of)(args.family, len(lambdas))
@@ -135,7 +135,7 @@ def _print(r: dict, result) -> None:
 
 
 def _screen_effect(args, problem, lambdas) -> dict:
-    from ..analysis.screen import stability_screen
+    from ..linear.screen import stability_screen
     from ..analysis.screen_effect import TARGETS, costs, screen_effect
 
     budget, seeds = args.budget, range(args.seeds)

@@ -7,7 +7,7 @@ from pathlib import Path
 
 from ..analysis.work_precision import (BUDGET, PARAMS, front, periods_for, searched_params,
                                        tuning_method, usable_periods, work_precision, write_csv)
-from ..lookup import get_problem
+from ..registry import get_problem
 from . import parse
 from .family_arg import add_family_argument
 from .table import fmt, json_number, render
@@ -35,7 +35,7 @@ def run(args) -> int:
     problem = get_problem(args.problem)
     budget = args.budget
     method = args.optimizer or tuning_method()
-    from ..lookup import get_optimizer
+    from ..registry import get_optimizer
 
     get_optimizer(method)  # an unknown or broken name is bad input, before any tuning
     family = args.family

@@ -32,6 +32,7 @@ import numba
 import numpy as np
 from numba.core.caching import FunctionCache
 
+from ..version import __version__
 from .digest import Uncacheable, digest  # noqa: F401  (re-exported)
 from .memo import directory, enabled, write_atomically
 
@@ -51,8 +52,6 @@ def host() -> tuple:
     if _host is None:
         import llvmlite
         from llvmlite import binding as ll
-
-        from .. import __version__
 
         cpu = numba.config.CPU_NAME or ll.get_host_cpu_name()
         features = numba.config.CPU_FEATURES or ll.get_host_cpu_features().flatten()

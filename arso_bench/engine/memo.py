@@ -20,6 +20,7 @@ from importlib import metadata
 from pathlib import Path
 from typing import Callable
 
+from ..version import __version__
 from .digest import Uncacheable, digest
 
 
@@ -42,8 +43,6 @@ def remembered(compute: Callable[[], tuple[float, ...]]) -> tuple[float, ...]:
     Falls back to computing it when the cache is off, its directory cannot be written, or
     ``compute`` reads a value the digest cannot represent.
     """
-    from .. import __version__
-
     try:
         versions = [sys.version, platform.machine(), __version__] + [
             metadata.version(name) for name in ("numpy", "scipy")]

@@ -47,34 +47,18 @@ def _build_grid(problem: Problem) -> Grid:
                 np.ascontiguousarray(hi), kernels(problem.rhs, problem.n))
 
 
-def _as_problem(problem) -> Problem:
-    """A Problem, or the one registered under a name; a TypeError for anything else."""
-    if isinstance(problem, str):
-        from ..lookup import get_problem  # lookup imports this module
-
-        return get_problem(problem)
-    if not isinstance(problem, Problem):
-        raise TypeError(f"problem must be a Problem or a registered name, "
-                        f"got {type(problem).__name__}")
-    return problem
-
-
-def reference(problem: Problem | str) -> np.ndarray:
-    """The RK4 reference sampled on the grid, shape (M+1, n) (read-only, cached).
-
-    ``problem`` is a Problem or a registered name, as in the other public functions here.
-    """
-    ref = grid(_as_problem(problem)).ref
+def reference(problem: Problem) -> np.ndarray:
+    """The RK4 reference sampled on the grid, shape (M+1, n) (read-only, cached)."""
+    ref = grid(problem).ref
     ref.flags.writeable = False
     return ref
 
 
-def simulate(problem: Problem | str, lambdas) -> np.ndarray:
+def simulate(problem: Problem, lambdas) -> np.ndarray:
     """The discrete run x(0..M) under a lambda-operator, shape (M+1, n).
 
     Rows from an abort onwards are NaN.
     """
-    problem = _as_problem(problem)
     g = grid(problem)
     lam = as_lambdas(lambdas)
     if lam.ndim != 1:
@@ -82,13 +66,12 @@ def simulate(problem: Problem | str, lambdas) -> np.ndarray:
     return g.kernels.trajectory(lam, g.x0, g.U, problem.T, g.lo, g.hi)
 
 
-def performance_index(problem: Problem | str, lambdas) -> np.ndarray:
+def performance_index(problem: Problem, lambdas) -> np.ndarray:
     """The vector index J: shape (n,) for lambdas (N,), (B, n) for lambdas (B, N).
 
     Aborted trials give +inf in every component; a NaN or infinite coefficient is refused
     (ValueError), since no run of it could be told from an aborted one.
     """
-    problem = _as_problem(problem)
     g = grid(problem)
     lam = as_lambdas(lambdas)
     if lam.ndim == 1:

@@ -57,7 +57,7 @@ def J_function(problem: Problem, N: int) -> ca.Function:
 def _score_expression(problem: Problem, N: int, J_scale: np.ndarray) -> tuple[ca.SX, ca.SX]:
     """(lambda symbol, score expression), built once per problem, N and scale.
 
-    score = mean_i log10(J_i / J_scale_i); see :func:`arso_bench.index.score`.
+    score = mean_i log10(J_i / J_scale_i); see :func:`arso_bench.scoring.score`.
     """
     key = ("score_expression", N, tuple(J_scale))
     if key not in problem._cache:

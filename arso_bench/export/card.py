@@ -2,7 +2,7 @@
 
 Lambdas are written by ``json`` at full (round-trip) precision. The stability margin is the
 worst per-step growth the operator adds beyond the continuous linearisation's along the
-reference (:func:`arso_bench.analysis.stability.run_stability`); a problem whose rhs does not
+reference (:func:`arso_bench.linear.stability.run_stability`); a problem whose rhs does not
 trace symbolically has none, and the card says why. The card names the operator family and
 gives the order conditions the lambdas meet (:func:`arso_bench.family.order_met`): the
 residual of each of the N conditions, the tolerance it is judged by (ours) and the order, so
@@ -14,11 +14,11 @@ import math
 
 import numpy as np
 
-from .. import __version__
+from ..version import __version__
 from ..engine.simulation import performance_index
 from ..engine.validate import validate
 from ..family import consistency, order_met
-from ..index import J_scale, score
+from ..scoring import J_scale, score
 from ..problem import Problem
 
 
@@ -54,7 +54,7 @@ def _stability(problem: Problem, lam) -> dict:
     v = validate(problem)
     if not v.symbolic:
         return {"worst_margin": None, "verdict": None, "why": v.reason}
-    from ..analysis.stability import run_stability
+    from ..linear.stability import run_stability
 
     r = run_stability(problem, lam)
     return {"worst_margin": r.worst_margin, "tolerance": r.tol,

@@ -43,7 +43,7 @@ def call_times_us(problem, N: int) -> tuple[float, float, float]:
     at Adams-Bashforth 2 embedded in N lambdas (a stable point)."""
     from ..engine.simulation import performance_index
     from ..engine.symbolic import score_gradient, score_hessian
-    from ..index import J_scale
+    from ..scoring import J_scale
     from ..operators import adams_bashforth
 
     lam = np.zeros(N)

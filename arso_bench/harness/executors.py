@@ -74,8 +74,8 @@ def prepare(spec: RunSpec):
     """
     from ..engine.simulation import performance_index
     from ..engine.symbolic import score_gradient, score_hessian
-    from ..index import J_scale
-    from ..lookup import get_optimizer, get_problem
+    from ..scoring import J_scale
+    from ..registry import get_optimizer, get_problem
 
     try:
         problem = get_problem(spec.problem)

@@ -12,8 +12,8 @@ import numpy as np
 
 from ..engine.evaluate import operator_J
 from ..engine.simulation import performance_index
-from ..index import J_scale, score
-from ..lookup import get_problem
+from ..scoring import J_scale, score
+from ..registry import get_problem
 from ..operators import OPERATORS, REAL_TIME_NAMES, Operator, adams_bashforth, get_operator
 from .record import number, numbers
 

@@ -145,7 +145,7 @@ def plan(problems: Sequence[str], optimizers: Sequence[tuple[str, dict]], params
     start = None if start is None else tuple(map(float, start))
     rates = {}
     if cost_model != "counted":
-        from ..lookup import get_problem
+        from ..registry import get_problem
 
         rates = {(p, N): costs(cost_model, get_problem(p), int(N))
                  for p in problems for N in params}
@@ -181,7 +181,7 @@ def plan_suite(suite, optimizers: Sequence[tuple[str, dict]], *, entropy: int = 
     run_seeds = seeds(n_seeds or suite.seeds, entropy)
     rates = {}
     if cost_model != "counted":
-        from ..lookup import get_problem
+        from ..registry import get_problem
 
         rates = {(p, N): costs(cost_model, get_problem(p), int(N))
                  for p, Ns in suite.cells for N in Ns}

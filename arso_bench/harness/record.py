@@ -24,7 +24,7 @@ from importlib import metadata
 import numpy as np
 
 from ..family import get_family
-from ..lookup import get_optimizer, get_problem
+from ..registry import get_optimizer, get_problem
 from ..plugins import optimizers, problems
 from .instances import instance_start
 from .plan import RunSpec

@@ -20,8 +20,8 @@ OpenMP"). Workers compile the batched kernel themselves when a method first asks
 import os
 import warnings
 
-from ..index import J_scale
-from ..lookup import get_problem
+from ..scoring import J_scale
+from ..registry import get_problem
 from ..plugins import PluginError, optimizers
 from .executors import WARM_VARIABLE
 from .lifeline import die_with_parent

@@ -13,7 +13,7 @@ from ..harness.store import Store
 from ..harness.sweep import store_facts
 from . import figures, statistics, tables
 from .families import families_table
-from .stats import DISTANCES, ECDF_DISTANCES, as_arrays, label, summary
+from .runtimes import DISTANCES, ECDF_DISTANCES, as_arrays, label, summary
 
 FIGURES = (("convergence", "best score so far against evaluations"),
            ("scaling", "final score and runtime against N"),

@@ -15,7 +15,7 @@ import json
 import math
 from collections import defaultdict
 
-from .stats import label, runtime, score_of
+from .runtimes import label, runtime, score_of
 
 AXES = {"evaluations": "evaluations (the objective's count)",
         "cpu_seconds": "CPU seconds"}
@@ -77,7 +77,7 @@ def per_evaluation(record: dict, axis: str) -> float:
 def cost_to(record: dict, trace: dict | None, target: float, axis: str) -> tuple[float, float]:
     """(cost until the best so far reached ``target``, +inf if never; cost of the whole run).
 
-    ``trace`` as given by :func:`arso_bench.report.stats.as_arrays`.
+    ``trace`` as given by :func:`arso_bench.report.runtimes.as_arrays`.
     """
     c = per_evaluation(record, axis)
     return runtime(trace, target) * c, (record.get("evaluations") or 0) * c

@@ -14,7 +14,7 @@ from ..harness.store import Store, StoreError
 from . import statistics
 from .build import suite_title
 from .cells import cell, name
-from .stats import as_arrays
+from .runtimes import as_arrays
 
 
 def names(directories) -> list[str]:
@@ -58,7 +58,7 @@ def combine(directories, mixed: bool = False) -> tuple[list[dict], dict]:
 def compare(directories, out, mixed: bool = False, draw: bool = True) -> dict:
     """Write ``out/report.md`` and ``out/figures/record-*.png`` (if ``draw``) over the stores.
 
-    Returns ``markdown`` and ``paths`` as :func:`arso_bench.report.build` does.
+    Returns ``markdown`` and ``paths`` as :func:`arso_bench.report.build.build` does.
     """
     out = Path(out)
     if out.resolve() in {Path(d).resolve() for d in directories}:

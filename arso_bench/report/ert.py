@@ -89,7 +89,7 @@ def spread(runtimes, lengths, rng: np.random.Generator, samples: int = SAMPLES) 
 def table(records: list[dict], traces: dict, distances, axis: str = "evaluations") -> list[dict]:
     """One row per (cell, optimizer, distance): aRT, its spread, successes and runs.
 
-    ``traces`` maps run ids to traces as given by :func:`arso_bench.report.stats.as_arrays`;
+    ``traces`` maps run ids to traces as given by :func:`arso_bench.report.runtimes.as_arrays`;
     the target of a distance d is the best known score of the cell's (problem, instance, N)
     plus d decades.
     """

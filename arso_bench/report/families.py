@@ -9,7 +9,7 @@ from __future__ import annotations
 
 from collections import defaultdict
 
-from .stats import label
+from .runtimes import label
 from .tables import decades, evals, markdown
 
 TARGET = 0.1  # decades from the best known; one of stats.DISTANCES

@@ -25,7 +25,7 @@ import matplotlib.pyplot as plt  # noqa: E402  (after choosing the backend)
 import numpy as np  # noqa: E402
 from matplotlib.ticker import MaxNLocator  # noqa: E402
 
-from .stats import ECDF_DISTANCES, best_known, curve, label, runtime, score_of  # noqa: E402
+from .runtimes import ECDF_DISTANCES, best_known, curve, label, runtime, score_of  # noqa: E402
 from .tables import best_arso  # noqa: E402
 
 SCORE = "score [decades vs forward difference]"

@@ -29,7 +29,7 @@ import math
 import numpy as np
 
 from .cells import best_scores, instance, order, per_evaluation
-from .stats import label
+from .runtimes import label
 
 TAUS = (1e-1, 1e-3, 1e-5)
 

@@ -15,7 +15,7 @@ import numpy as np
 
 from . import ert, ranking, suite_figures
 from .cells import AXES, by_cell, name
-from .stats import DISTANCES, score_of
+from .runtimes import DISTANCES, score_of
 from .tables import decades, markdown, num
 from .uncertainty import LEVEL, share_text
 

@@ -25,7 +25,7 @@ import numpy as np
 from . import ecdf
 from . import profiles as mw
 from .cells import AXES
-from .stats import ECDF_DISTANCES, label
+from .runtimes import ECDF_DISTANCES, label
 
 
 def _plt():

@@ -14,7 +14,7 @@ import csv
 import io
 import math
 
-from .stats import DISTANCES, best_known, label, score_of
+from .runtimes import DISTANCES, best_known, label, score_of
 from .uncertainty import interval_text
 
 

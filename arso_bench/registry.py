@@ -15,10 +15,13 @@ from __future__ import annotations
 import dataclasses
 import sys
 
+from .engine.simulation import grid
 from .engine.validate import validate
 from .inputs import SCALED, random_instance, scaled_instance, seed_of
+from .optimizer import Optimizer
 from .plugins import PluginError, optimizers, problems, suites
 from .problem import Problem, ProblemError
+from .suites import Suite
 
 _problems: dict[str, Problem] = {}
 
@@ -30,8 +33,6 @@ def list_problems() -> list[str]:
 
 def get_problem(name: str | Problem) -> Problem:
     """The problem registered as ``name`` (``"name:input"`` selects an input), one per process."""
-    from .engine.simulation import grid
-
     if isinstance(name, Problem):
         return name
     if name not in _problems:
@@ -107,8 +108,6 @@ def list_optimizers() -> list[str]:
 
 def get_optimizer(name, **options):
     """A configured optimizer: by registered name, or an Optimizer instance passed through."""
-    from .optimizer import Optimizer
-
     if isinstance(name, Optimizer):
         if options:
             raise ValueError("options go with an optimizer name, not an instance")
@@ -128,8 +127,6 @@ def list_suites() -> list[str]:
 
 def get_suite(name: str):
     """The suite registered as ``name``."""
-    from .suites import Suite
-
     suite = suites.load(name)()
     if not isinstance(suite, Suite):
         raise PluginError(f"suite plugin {name!r} returned {type(suite).__name__}, not a Suite")

@@ -8,7 +8,7 @@ Definitions (ours, after COCO's):
   if never. Medians of runtimes count the runs that never got there as +inf, so a median is
   finite only when at least half the runs got there.
 - A run is on the front if no other final J of the same (problem, N) dominates it (the
-  paper's vector rule, :func:`arso_bench.index.dominates`).
+  paper's vector rule, :func:`arso_bench.scoring.dominates`).
 """
 from __future__ import annotations
 
@@ -17,7 +17,7 @@ from collections import defaultdict
 
 import numpy as np
 
-from ..index import dominates
+from ..scoring import dominates
 
 DISTANCES = (1.0, 0.1, 0.01)
 # Targets of the runtime ECDF: ten log-spaced distances from 1 to 0.001 decades.

@@ -1,7 +1,7 @@
 """The normalised objectives f_i = log10(J_i / J_fd_i), compiled and symbolic.
 
 Decades better (negative) or worse than forward difference per state: the normalisation the
-shared score uses (:mod:`arso_bench.index`), kept as a vector. The symbolic form gives the
+shared score uses (:mod:`arso_bench.scoring`), kept as a vector. The symbolic form gives the
 exact Jacobian for the gradient-based refinements of the Pareto set.
 """
 from __future__ import annotations
