@@ -26,9 +26,9 @@ import pytest
 from arso_bench.cli import parse
 from arso_bench.cli.main import build_parser, main
 
-from test_harness import local_store, read_lines, small_plan
+from builtin import builtin
+from sweeps import read_lines, small_plan
 
-__all__ = ["local_store"]  # the session fixture, shared with test_harness
 
 THIRTEEN = ",".join(["0.1"] * 13)
 HUGE = "99999999999999999999"
@@ -52,8 +52,7 @@ def optimize(*args):
 CASES = {
     "unknown-problem": (["evaluate", "--problem", "oscilator"],
                         ["unknown problem 'oscilator' (did you mean 'oscillator'?)",
-                         "installed: aircraft12, aircraft6, cartpole, cstr, dc-motor, "
-                         "oscillator, smib"]),
+                         "; installed: ", *builtin("problems")]),
     "unknown-optimizer": (optimize("--optimizer", "arsoo"),
                           ["unknown optimizer 'arsoo' (did you mean 'arso'?)", "nelder-mead"]),
     "unknown-optimizer-in-sweep": (run("--optimizers", "arso,nelder-maed", "--out", "{tmp}"),
@@ -383,7 +382,7 @@ def outcomes(paths, tmp_path_factory):
     tmp = tmp_path_factory.mktemp("subprocess")
 
     def one(case):
-        argv = [sys.executable, "-m", "arso_bench", *filled(CASES[case][0], paths, tmp)]
+        argv = [sys.executable, "-P", "-m", "arso_bench", *filled(CASES[case][0], paths, tmp)]
         return case, subprocess.run(argv, capture_output=True, text=True, timeout=120)
 
     with ThreadPoolExecutor(os.cpu_count() or 2) as pool:

@@ -1,12 +1,11 @@
 """The commands of the core engine: list, evaluate, bench, as a user runs them."""
 import json
-import subprocess
-import sys
+
+from commands import in_process
 
 
 def cli(*args):
-    return subprocess.run([sys.executable, "-m", "arso_bench", *args], capture_output=True,
-                          text=True, timeout=300)
+    return in_process(*args)
 
 
 def test_list_shows_builtin_problems():

@@ -1,7 +1,8 @@
 """The conformance kit every registered optimizer passes (after optuna's sampler tests).
 
-Parametrised over the registry, so a newly registered optimizer is tested without a line
-here. On the oscillator at N = 2: the budget is respected exactly, a seed fixes the result,
+Parametrised over the built-in optimizers (every installed one with
+``ARSO_BENCH_CONFORMANCE=all``, as a plugin author runs it: ``tests/builtin.py``), so a newly
+registered optimizer is tested without a line here. On the oscillator at N = 2: the budget is respected exactly, a seed fixes the result,
 the start (forward difference, score 0 by definition) is improved on, a start outside the
 stable set or a box far away ends the run in order with no NaN in the result, and nothing
 is printed or warned. Every gradient method started next to the stability boundary of
@@ -10,10 +11,12 @@ aircraft6, where its first steps leave the stable set, backs off and recovers.
 import numpy as np
 import pytest
 
-from arso_bench import get_optimizer, list_optimizers, optimize
+from arso_bench import get_optimizer, optimize
 from arso_bench.plugins import optimizers as registry
 
-NAMES = list_optimizers()
+from builtin import conformance_optimizers
+
+NAMES = conformance_optimizers()
 GRADIENT_NAMES = [name for name in NAMES if get_optimizer(name).uses_gradient]
 
 # Warnings inside a run would be contained by the base class as status "error"; outside it
@@ -29,7 +32,7 @@ def test_registry_is_complete_and_loads():
     assert len(NAMES) >= 20
     assert {"cma-es", "differential-evolution", "lbfgsb", "powell", "cobyqa"} <= set(NAMES)
     assert {"ipopt", "lbfgsb", "nlopt-lbfgs", "nlopt-slsqp", "sqpmethod"} <= set(GRADIENT_NAMES)
-    assert registry.failures() == {}
+    assert {name: why for name, why in registry.failures().items() if name in NAMES} == {}
 
 
 @pytest.mark.parametrize("name", NAMES)

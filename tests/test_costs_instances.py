@@ -2,9 +2,8 @@
 import numpy as np
 
 from arso_bench import get_problem, performance_index
-from arso_bench.harness.plan import plan
+from arso_bench.harness.plan import plan, RunSpec
 from arso_bench.harness.instances import SPREAD, instance_start
-from arso_bench.harness.plan import RunSpec
 from arso_bench.harness.record import execute
 
 

@@ -5,14 +5,11 @@ import logging
 from distributed import LocalCluster
 
 from arso_bench.harness.executors import DaskExecutor
-
 from arso_bench.harness.store import Store
-
 from arso_bench.harness.sweep import sweep
 
-from test_harness import BAD, comparable, comparable_trace, local_store, read_lines, small_plan
+from sweeps import BAD, comparable, comparable_trace, read_lines, small_plan
 
-__all__ = ["local_store"]  # the session fixture, shared with test_harness
 
 
 def test_dask_records_equal_local_ones(local_store, tmp_path):

@@ -2,8 +2,6 @@
 stable T per operator; and growth of the continuous system told apart from the operator's."""
 import json
 import math
-import subprocess
-import sys
 
 import numpy as np
 import pytest
@@ -13,6 +11,8 @@ from arso_bench import simulate
 from arso_bench.analysis.abort import explain_abort, largest_stable_T
 from arso_bench.linear.stability import run_stability, run_tolerance, split_margin
 from arso_bench.registry import get_problem
+
+from commands import in_a_process
 
 # The motor of outside_package: A = [[-R/L, -K/L], [K/J, -b/J]] = [[-1000, -50], [500, -0.1]].
 MU_FAST = (-1000.1 - np.sqrt(1000.1 ** 2 - 4 * (100.0 + 25000.0))) / 2  # -974.34 1/s
@@ -77,8 +77,7 @@ def test_van_der_pol_growth_of_the_limit_cycle_is_not_the_operators(outside):
 
 
 def _cli(env, *args):
-    return subprocess.run([sys.executable, "-m", "arso_bench", *args], capture_output=True,
-                          text=True, env=env)
+    return in_a_process(*args, env=env)
 
 
 def test_cli_evaluate_and_optimize_say_why_every_operator_aborts(outside):

@@ -4,8 +4,6 @@ import json
 import math
 import os
 import shutil
-import subprocess
-import sys
 
 import numpy as np
 import pytest
@@ -20,6 +18,8 @@ from arso_bench.harness.record import execute
 from arso_bench.harness.store import Store
 from arso_bench.registry import get_problem
 from arso_bench.report.runtimes import summary
+
+from commands import in_a_process
 
 ARSO2 = (1.50358, -0.503)  # Beale & Cook 1978, Table 1a, column ARSO-2
 AB3 = (23 / 12, -16 / 12, 5 / 12)  # no short decimal form: full precision matters
@@ -96,8 +96,7 @@ def test_untraceable_problem_exports_the_operator_but_no_c_model(outside, tmp_pa
 
 
 def _cli(*args, env=None):
-    return subprocess.run([sys.executable, "-m", "arso_bench", *args], capture_output=True,
-                          text=True, env=env)
+    return in_a_process(*args, env=env)
 
 
 @needs_cc

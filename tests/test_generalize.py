@@ -1,14 +1,14 @@
 """The generalisation test: tune on one input, judge on others."""
 import json
 import math
-import subprocess
-import sys
 
 import numpy as np
 
 from arso_bench import get_problem, performance_index
 from arso_bench.analysis.generalization import generalize
 from arso_bench.cli.main import main
+
+from commands import in_process
 
 
 def test_transfer_is_judged_against_direct_tuning():
@@ -23,17 +23,15 @@ def test_transfer_is_judged_against_direct_tuning():
 
 
 def test_cli_rejects_an_unknown_input_before_tuning():
-    out = subprocess.run([sys.executable, "-m", "arso_bench", "generalize", "--problem",
-                          "aircraft6", "--train", "input1", "--test", "input9"],
-                         capture_output=True, text=True, timeout=120)
+    out = in_process("generalize", "--problem", "aircraft6", "--train", "input1", "--test",
+                     "input9")
     assert out.returncode == 2
     assert out.stderr.count("\n") == 1 and "input9" in out.stderr
 
 
 def test_cli_json():
-    out = subprocess.run([sys.executable, "-m", "arso_bench", "generalize", "--problem",
-                          "aircraft6", "--train", "input2", "--test", "input3", "--budget", "500",
-                          "--json"], capture_output=True, text=True, timeout=120)
+    out = in_process("generalize", "--problem", "aircraft6", "--train", "input2", "--test",
+                     "input3", "--budget", "500", "--json")
     assert out.returncode == 0, out.stderr
     doc = json.loads(out.stdout)
     assert doc["tests"][0]["test"] == "input3" and len(doc["tests"][0]["J_direct"]) == 6

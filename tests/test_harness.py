@@ -1,6 +1,5 @@
 """The harness end to end on a small sweep: plan, local executor, store, resume after a kill,
 repair of a cut-off line, and a report rebuilt from the store alone."""
-import functools
 import gzip
 import json
 import os
@@ -13,61 +12,12 @@ from importlib import metadata
 
 import pytest
 
-from arso_bench import list_optimizers
 from arso_bench.cli.main import main
-from arso_bench.harness.executors import LocalExecutor
+from arso_bench.harness.executors import LocalExecutor, work
 from arso_bench.harness.plan import RunSpec, plan, seeds
 from arso_bench.harness.store import Store, StoreError
-from arso_bench.harness.sweep import sweep
-from arso_bench.harness.executors import work
-from arso_bench.harness.record import CIRCUMSTANTIAL
-from arso_bench.report.build import build
 
-# Two registered methods; a second configuration of ARSO stands in while it is the only one.
-OPTIMIZERS = [("arso", {}), ("nelder-mead", {})] if "nelder-mead" in list_optimizers() else \
-    [("arso", {}), ("arso", {"rule": "score"})]
-BUDGET = 400
-
-
-def small_plan():
-    return list(plan(["oscillator"], OPTIMIZERS, [1, 2], 2, BUDGET))
-
-
-# A run that raises: the optimizer refuses an unknown option inside the worker.
-BAD = RunSpec("oscillator", "arso", (("no_such_option", 1),), 1, 7, BUDGET)
-
-
-def comparable(record):
-    return {k: v for k, v in record.items() if k not in CIRCUMSTANTIAL}
-
-
-def comparable_trace(trace):
-    return {k: v for k, v in trace.items() if k != "seconds"}
-
-
-@functools.cache
-def swept(base):
-    """The small sweep run with the local executor into ``base``, its report built.
-
-    Cached, so that the fixture imported by test_dask runs the sweep only once too.
-    """
-    directory = base / "local-sweep"
-    with Store(directory, writable=True) as store:
-        log = sweep(small_plan() + [BAD], store, LocalExecutor(2, ["oscillator"]),
-                    session={"command": "test"}, quiet=True)
-    assert log["runs_done"] == len(small_plan()) + 1 and log["complete"]
-    build(directory)
-    return directory
-
-
-@pytest.fixture(scope="session")
-def local_store(tmp_path_factory):
-    return swept(tmp_path_factory.getbasetemp())
-
-
-def read_lines(path):
-    return [json.loads(line) for line in path.read_text().splitlines()]
-
+from sweeps import BAD, BUDGET, OPTIMIZERS, read_lines, small_plan
 
 def test_plan_specs_are_frozen_and_seeded_from_one_tree():
     specs = small_plan()
@@ -188,7 +138,7 @@ def test_existing_store_needs_resume(local_store, tmp_path, capsys):
 def test_resume_after_sigkill_loses_and_duplicates_nothing(tmp_path):
     directory = tmp_path / "store"
     names = ",".join(dict.fromkeys(name for name, _ in OPTIMIZERS))
-    argv = [sys.executable, "-m", "arso_bench", "run", "--optimizers", names,
+    argv = [sys.executable, "-P", "-m", "arso_bench", "run", "--optimizers", names,
             "--problems", "oscillator", "--params", "1-2", "--seeds", "4", "--budget", "5000",
             "--option", "arso:F=100000", "--jobs", "2", "--out", str(directory), "--quiet"]
     # A session of its own, so that the workers it leaves behind can be cleaned up by group.
@@ -215,7 +165,7 @@ def test_resume_after_sigkill_loses_and_duplicates_nothing(tmp_path):
     before = runs.read_bytes()
     assert 3 <= before.count(b"\n") < len(expected)
     # Resumed in this process, whose forkserver has the kernels compiled already.
-    assert main(argv[3:] + ["--resume"]) == 0
+    assert main(argv[4:] + ["--resume"]) == 0
     after = runs.read_bytes()
     assert after.startswith(before.rpartition(b"\n")[0])
     records = read_lines(runs)

@@ -83,7 +83,7 @@ def env(cache_dir, **extra):
 
 
 def run(folder, cache_dir, *args, **extra) -> dict:
-    out = subprocess.run([sys.executable, "-c", SCRIPT, str(folder), *args],
+    out = subprocess.run([sys.executable, "-P", "-c", SCRIPT, str(folder), *args],
                          env=env(cache_dir, **extra), capture_output=True, text=True,
                          timeout=300)
     assert out.returncode == 0, out.stderr
@@ -152,7 +152,7 @@ def test_off_switch_compiles_in_memory(isolated):
 def test_two_processes_filling_the_cache_at_once_agree(isolated):
     folder, cache = isolated / "m", isolated / "cache"
     write_module(folder, 2.0)
-    procs = [subprocess.Popen([sys.executable, "-c", SCRIPT, str(folder)], env=env(cache),
+    procs = [subprocess.Popen([sys.executable, "-P", "-c", SCRIPT, str(folder)], env=env(cache),
                               stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
              for _ in range(2)]
     outs = [p.communicate(timeout=300) for p in procs]

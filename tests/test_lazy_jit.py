@@ -64,6 +64,6 @@ def test_importing_the_package_and_its_cli_does_not_import_numba():
     code = ("import sys, arso_bench, arso_bench.scoring, arso_bench.linear.screen, "
             "arso_bench.analysis.hypervolume, arso_bench.cli.main; "
             "print('numba' in sys.modules)")
-    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+    out = subprocess.run([sys.executable, "-P", "-c", code], capture_output=True, text=True,
                          check=True).stdout
     assert out.strip() == "False"

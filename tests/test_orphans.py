@@ -51,7 +51,7 @@ def wait_for(condition, seconds: float):
 def start(argv, tmp_path):
     with open(tmp_path / "stderr", "w") as err:
         # SIGINT as at a terminal, whatever this process was given.
-        return subprocess.Popen([sys.executable, "-m", "arso_bench", *argv],
+        return subprocess.Popen([sys.executable, "-P", "-m", "arso_bench", *argv],
                                 stdout=subprocess.DEVNULL, stderr=err, start_new_session=True,
                                 preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
 
@@ -109,7 +109,7 @@ def test_a_finished_sweep_leaks_no_semaphore(tmp_path):
     argv = ["run", "--optimizers", "arso,nelder-mead", "--problems", "oscillator", "--params",
             "1", "--seeds", "2", "--budget", "300", "--jobs", "2", "--quiet",
             "--out", str(tmp_path / "store")]
-    done = subprocess.run([sys.executable, "-m", "arso_bench", *argv], capture_output=True,
+    done = subprocess.run([sys.executable, "-P", "-m", "arso_bench", *argv], capture_output=True,
                           text=True, timeout=300)
     assert done.returncode == 0, done.stderr
     assert "leaked" not in done.stderr and "resource_tracker" not in done.stderr, done.stderr

@@ -61,6 +61,6 @@ def test_the_distribution_adds_one_top_level_name(tmp_path):
         assert all(target.startswith("arso_bench.") for target in group.values())
     probe = ("import importlib.util as u, arso_bench.problems.aircraft6, arso_bench.optimizers.arso;"
              "print(u.find_spec('problems'), u.find_spec('optimizers'))")
-    out = subprocess.run([sys.executable, "-c", probe], cwd=tmp_path, capture_output=True,
+    out = subprocess.run([sys.executable, "-P", "-c", probe], cwd=tmp_path, capture_output=True,
                          text=True, check=True).stdout
     assert out.split() == ["None", "None"]

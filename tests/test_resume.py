@@ -6,10 +6,9 @@ import tempfile
 import warnings
 
 from arso_bench.cli.main import main
-from arso_bench.harness.executors import LocalExecutor
+from arso_bench.harness.executors import DaskExecutor, LocalExecutor, WORKER_DIED, WORKER_RETRIES
 from arso_bench.harness.plan import plan
 from arso_bench.harness.store import Store
-from arso_bench.harness.executors import WORKER_DIED, WORKER_RETRIES, DaskExecutor
 from arso_bench.harness.record import failed
 
 

@@ -1,7 +1,5 @@
 """simulate under any input history and horizon, beside the reference; CSV and figure."""
 import csv
-import subprocess
-import sys
 
 import numpy as np
 import pytest
@@ -11,6 +9,8 @@ from arso_bench.engine.reference import rk4_reference
 from arso_bench.engine.trajectory import _period, run, with_input
 from arso_bench.registry import get_problem
 from arso_bench.problem import ProblemError
+
+from commands import in_process
 
 AB2 = (1.5, -0.5)
 
@@ -106,8 +106,7 @@ def test_input_samples_of_any_count_and_shape_and_the_last_held_beyond_them():
 
 
 def _cli(*args):
-    return subprocess.run([sys.executable, "-m", "arso_bench", "simulate", *args],
-                          capture_output=True, text=True)
+    return in_process("simulate", *args)
 
 
 def test_cli_writes_csv_and_figure_for_a_given_input(tmp_path):

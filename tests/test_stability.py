@@ -1,14 +1,12 @@
 """Linear stability of lambda-operators, the screen built on it, and the stability command."""
 import json
-import subprocess
-import sys
 import warnings
 
 import numpy as np
 import pytest
 
 from arso_bench import (BudgetExhausted, Objective, OptionError, adams_bashforth, get_optimizer,
-                        get_problem, list_optimizers, optimize, performance_index)
+                        get_problem, optimize, performance_index)
 from arso_bench.linear.linearisation import eigenvalues, jacobians, transition_matrix
 from arso_bench.linear.screen import stability_screen
 from arso_bench.linear.stability import (boundary_locus, real_axis_limit, root_modulus,
@@ -16,6 +14,9 @@ from arso_bench.linear.stability import (boundary_locus, real_axis_limit, root_m
 from arso_bench.engine import simulation
 from arso_bench.plugins import PluginError
 from arso_bench.objective import SCREEN_LIMIT
+
+from builtin import builtin
+from commands import in_process
 
 DT, AB2, FD = (0.5, 0.5), (1.5, -0.5), (1.0,)
 
@@ -123,7 +124,7 @@ def test_the_option_is_universal_and_listed():
     assert "screen_unstable" not in get_optimizer("arso").options
 
 
-@pytest.mark.parametrize("name", list_optimizers())
+@pytest.mark.parametrize("name", builtin("optimizers"))
 def test_every_optimizer_screens_from_delayed_tustin(name):
     try:
         get_optimizer(name)
@@ -140,8 +141,7 @@ def test_every_optimizer_screens_from_delayed_tustin(name):
 
 
 def cli(*args):
-    return subprocess.run([sys.executable, "-m", "arso_bench", *args], capture_output=True,
-                          text=True, timeout=300)
+    return in_process(*args)
 
 
 def test_stability_command_json_and_plot(tmp_path):

@@ -10,10 +10,8 @@ import warnings
 import pytest
 
 from arso_bench.harness.plan import RunSpec
-
-from arso_bench.harness.store import Store, StoreError
+from arso_bench.harness.store import read_records, Store, StoreError
 from arso_bench.harness.record import RUN_SCHEMA, TRACE_SCHEMA, failed
-from arso_bench.harness.store import read_records
 
 
 def run(seed, status="error"):

@@ -4,14 +4,15 @@ import warnings
 import numpy as np
 import pytest
 
-from arso_bench import get_problem, list_optimizers
-from arso_bench.harness.plan import plan_suite
-from arso_bench.harness.plan import RunSpec, seeds
+from arso_bench import get_problem
+from arso_bench.harness.plan import plan_suite, RunSpec, seeds
 from arso_bench.harness.record import execute
 from arso_bench.inputs import RandomInput, smooth_random
-from arso_bench.registry import get_suite, list_problems, list_suites, split_instance
+from arso_bench.registry import get_suite, list_suites, split_instance
 from arso_bench.plugins import PluginError
 from arso_bench.suites import Suite, SuiteError
+
+from builtin import builtin
 
 
 def test_budget_rule_and_params():
@@ -41,13 +42,13 @@ def test_plan_suite_gives_each_N_its_budget_and_shares_seeds():
 
 
 def test_builtin_suites():
-    assert {"paper", "standard", "standard-quick"} <= set(list_suites())
+    assert set(builtin("suites")) == {"paper", "standard", "standard-quick"} <= set(list_suites())
     paper = get_suite("paper")
     assert paper.cells == (("aircraft6", (1, 2, 3, 4)), ("aircraft12", (1, 2)))
     assert paper.budget(1) == paper.budget(4) == 30000
     standard = get_suite("standard")
     systems = {split_instance(i)[0] for i in standard.instances}
-    assert systems == set(list_problems()) - {"oscillator"}
+    assert systems == set(builtin("problems")) - {"oscillator"}
     assert standard.params == tuple(range(1, 9)) and standard.budget(8) == 800
     assert all(len([i for i in standard.instances if i.startswith(f"{s}:")]) >= 3
                for s in systems)
@@ -100,7 +101,7 @@ def test_random_instance_of_a_problem_uses_its_declared_scale():
         np.linspace(0, P.horizon, 2001)))
 
 
-@pytest.mark.parametrize("optimizer", list_optimizers())
+@pytest.mark.parametrize("optimizer", builtin("optimizers"))
 def test_every_optimizer_runs_at_N_8_without_a_warning(optimizer):
     spec = RunSpec("oscillator", optimizer, (), 8, 11, 160)
     with warnings.catch_warnings():

@@ -24,9 +24,8 @@ from arso_bench.harness.sweep import sweep
 from arso_bench.harness.record import failed
 from arso_bench.report.build import build
 
-from test_harness import BAD, comparable, comparable_trace, local_store, read_lines, small_plan
+from sweeps import BAD, comparable, comparable_trace, read_lines, small_plan
 
-__all__ = ["local_store"]  # the session fixture, shared with test_harness
 
 FLAKY = '''
 """An optimizer that raises after five evaluations at N = 2."""
@@ -54,7 +53,7 @@ def test_optimizer_raising_mid_run_is_an_error_record_and_the_sweep_goes_on(tmp_
                                            "flaky = flaky_optimizer:Flaky\n")
     path = os.pathsep.join(filter(None, [str(site), os.environ.get("PYTHONPATH")]))
     out = subprocess.run(
-        [sys.executable, "-m", "arso_bench", "run", "--optimizers", "flaky,arso",
+        [sys.executable, "-P", "-m", "arso_bench", "run", "--optimizers", "flaky,arso",
          "--problems", "oscillator", "--params", "1,2", "--seeds", "1", "--budget", "100",
          "--jobs", "1", "--out", str(tmp_path / "store")],
         env={**os.environ, "PYTHONPATH": path}, capture_output=True, text=True, timeout=300)

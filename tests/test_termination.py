@@ -1,6 +1,5 @@
 """Why a run ended: a method that stops by itself says why, in its own words, and the report
 counts the reasons, so that a converged method and one that gave up are told apart."""
-import numpy as np
 import pytest
 
 from arso_bench.registry import get_problem

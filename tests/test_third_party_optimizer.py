@@ -98,21 +98,28 @@ def pip(*args):
     assert done.returncode == 0, done.stderr
 
 
-def test_installed_plugin_is_found_and_runs_and_uninstalls(tmp_path, monkeypatch):
-    (tmp_path / "pyproject.toml").write_text(PYPROJECT)
-    (tmp_path / f"{MODULE}.py").write_text(PLUGIN)
-    (tmp_path / "backend.py").write_text(BACKEND)
-    pip("install", "--no-deps", "--no-build-isolation", "--no-index", str(tmp_path))
+def test_installed_plugin_is_found_and_runs_and_is_gone_off_its_path(tmp_path, monkeypatch):
+    package, site = tmp_path / "package", tmp_path / "site"
+    package.mkdir()
+    (package / "pyproject.toml").write_text(PYPROJECT)
+    (package / f"{MODULE}.py").write_text(PLUGIN)
+    (package / "backend.py").write_text(BACKEND)
+    # Into a directory of its own, which this process then puts on its path: installed as a
+    # user's pip installs it, without changing the environment the other tests run in.
+    pip("install", "--no-deps", "--no-build-isolation", "--no-index", "--target", str(site),
+        str(package))
     try:
-        importlib.invalidate_caches()
-        # The registry caches what it discovered: look again, as a new process would.
-        monkeypatch.setattr(arso_bench.registry, "optimizers",
-                            Registry("arso_bench.optimizers", "optimizer"))
-        assert NAME in list_optimizers() and "arso" in list_optimizers()
-        r = optimize("oscillator", NAME, 2, seed=0, budget=400, options={"s": 0.2})
-        assert r.status in ("budget", "done"), r.message
-        assert r.score < -0.5 and r.evaluations <= 400
+        with monkeypatch.context() as patch:
+            patch.syspath_prepend(str(site))
+            importlib.invalidate_caches()
+            # The registry caches what it discovered: look again, as a new process would.
+            patch.setattr(arso_bench.registry, "optimizers",
+                          Registry("arso_bench.optimizers", "optimizer"))
+            assert NAME in list_optimizers() and "arso" in list_optimizers()
+            r = optimize("oscillator", NAME, 2, seed=0, budget=400, options={"s": 0.2})
+            assert r.status in ("budget", "done"), r.message
+            assert r.score < -0.5 and r.evaluations <= 400
     finally:
-        pip("uninstall", "-y", DIST)
         sys.modules.pop(MODULE, None)
+    importlib.invalidate_caches()
     assert NAME not in Registry("arso_bench.optimizers", "optimizer").names()

@@ -1,7 +1,5 @@
 """The load-time check of a problem's rhs: paths that disagree are caught, never used silently."""
 import re
-import subprocess
-import sys
 import time
 
 import numpy as np
@@ -14,6 +12,8 @@ from arso_bench.engine import validate as V
 from arso_bench.engine.compiled import kernels
 from arso_bench.registry import get_problem
 from arso_bench.problem import ProblemError
+
+from commands import in_a_process
 
 UNTRACEABLE = {"vdp-mathsin": "folds to a constant", "vdp-branch": "truth value",
                "vdp-max": "truth value"}
@@ -105,8 +105,7 @@ def test_rhs_returning_a_list_is_refused_saying_what_it_returned(outside):
     ["optimize", "--problem", "vdp-branch", "--optimizer", "ipopt", "--budget", "100"],
     ["stability", "--problem", "vdp-max", "--operator", "ab2"]])
 def test_cli_refuses_in_one_line_without_a_traceback(outside, command):
-    done = subprocess.run([sys.executable, "-m", "arso_bench", *command], capture_output=True,
-                          text=True, env=outside_package.write(outside))
+    done = in_a_process(*command, env=outside_package.write(outside))
     lines = done.stderr.strip().splitlines()
     assert done.returncode == 2 and "Traceback" not in done.stderr
     assert lines[-1].startswith("arso-bench: error: ") and "is unavailable: vdp: " in lines[-1]

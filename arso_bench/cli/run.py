@@ -11,13 +11,9 @@ import shlex
 import sys
 
 from ..harness.executors import ExecutorError, executor
-
-from ..harness.plan import plan, plan_suite
-
+from ..harness.plan import ENTROPY, plan, plan_suite
 from ..harness.store import Store, StoreError
-
 from ..harness.sweep import sweep
-from ..harness.plan import ENTROPY
 from ..registry import get_optimizer, get_problem, get_suite, list_optimizers, list_problems
 from ..plugins import PluginError
 from . import parse

@@ -18,13 +18,16 @@ The forkserver and the workers end within moments of the sweep's process, howeve
 """
 from __future__ import annotations
 
+import contextlib
 import logging
 import multiprocessing
 import os
 import signal
+import sys
 from concurrent.futures import ALL_COMPLETED, FIRST_COMPLETED, ProcessPoolExecutor, wait
 from concurrent.futures.process import BrokenProcessPool
 from itertools import islice
+from multiprocessing import forkserver
 from typing import Iterable, Iterator
 
 import numpy as np
@@ -104,6 +107,21 @@ def _start_worker():
     multiprocessing.set_start_method("fork", force=True)
 
 
+@contextlib.contextmanager
+def _environment(variables: dict[str, str]):
+    """``os.environ`` with ``variables`` set, restored afterwards."""
+    saved = {name: os.environ.get(name) for name in variables}
+    os.environ.update(variables)
+    try:
+        yield
+    finally:
+        for name, value in saved.items():
+            if value is None:
+                os.environ.pop(name, None)
+            else:
+                os.environ[name] = value
+
+
 class LocalExecutor:
     """``jobs`` worker processes on this machine (concurrent.futures, ``forkserver`` context).
 
@@ -127,9 +145,16 @@ class LocalExecutor:
     def __init__(self, jobs: int, problems=(), task=work):
         self.jobs, self.task = jobs, task
         self._context = multiprocessing.get_context("forkserver")
-        # Read by the forkserver when it starts, which is when the first pool needs it.
-        os.environ[WARM_VARIABLE] = ",".join(problems)
         self._context.set_forkserver_preload([WARM_MODULE])
+        # The forkserver reads its environment once, when it starts: the problems to compile,
+        # and this process's import path. Python 3.11's forkserver starts as `python -c` in
+        # the working directory and drops the sys.path it is sent, so a folder named
+        # arso_bench there (a source checkout) would be imported by every worker instead of
+        # the package this process runs.
+        path = os.pathsep.join(entry or os.getcwd() for entry in sys.path)
+        with _environment({WARM_VARIABLE: ",".join(problems), "PYTHONPATH": path,
+                           "PYTHONSAFEPATH": "1"}):
+            forkserver.ensure_running()
         self._pool: ProcessPoolExecutor | None = None
 
     def _new_pool(self, workers: int) -> ProcessPoolExecutor:

@@ -1,0 +1,59 @@
+"""What every test shares: the tiers, Hypothesis profiles, the built-in plugin set, the heavy
+fixtures kept on one worker, and the kernel cache warmed once before the workers start.
+
+Tiers: ``python -P -m pytest -n auto`` runs the fast tier (every test not marked ``slow``);
+``-m slow`` runs the rest; CI runs both. ``process`` marks a test that starts a Python process
+of its own (``-m "not process"`` leaves them out).
+"""
+import os
+import subprocess
+import sys
+
+import pytest
+from hypothesis import HealthCheck, settings
+
+from sweeps import swept
+
+# The fast tier explores less; CI (HYPOTHESIS_PROFILE=ci) explores as much as the contracts
+# were written for.
+_QUIET = [HealthCheck.too_slow, HealthCheck.function_scoped_fixture]
+settings.register_profile("dev", max_examples=40, deadline=None, suppress_health_check=_QUIET)
+settings.register_profile("ci", max_examples=300, deadline=None, suppress_health_check=_QUIET)
+settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "dev"))
+
+# A module- or session-scoped fixture that costs seconds runs once per worker that uses it:
+# the tests that use one run on one worker (pytest-xdist's --dist loadgroup).
+HEAVY = ("local_store", "arso2_lambdas", "arso2", "records", "outcomes", "paths",
+         "two_family_store", "points", "cstr_facts", "pset")
+
+# The problems most tests evaluate: their kernels are compiled once, before any worker starts,
+# so that two workers do not compile the same kernel at once.
+WARM = ("oscillator", "aircraft6", "aircraft12", "vanderpol")
+
+
+def pytest_collection_modifyitems(config, items):
+    for item in items:
+        heavy = [f for f in HEAVY if f in getattr(item, "fixturenames", ())]
+        if heavy:
+            item.add_marker(pytest.mark.xdist_group(heavy[0]))
+
+
+def pytest_sessionstart(session):
+    """Compile the kernels of WARM into the on-disk cache, in the controller only (xdist's
+    workers have ``workerinput``), one process per problem, two at a time."""
+    if hasattr(session.config, "workerinput") or os.environ.get("ARSO_BENCH_CACHE") == "0":
+        return
+    code = "import sys, arso_bench as a; a.J_scale(a.get_problem(sys.argv[1]))"
+    pending = list(WARM)
+    running = []
+    while pending or running:
+        while pending and len(running) < 2:
+            running.append(subprocess.Popen([sys.executable, "-P", "-c", code, pending.pop()],
+                                            stdout=subprocess.DEVNULL))
+        running.pop(0).wait()
+
+
+@pytest.fixture(scope="session")
+def local_store(tmp_path_factory):
+    """The small sweep of :mod:`sweeps`, run once per session and worker."""
+    return swept(tmp_path_factory.getbasetemp())
