@@ -99,7 +99,7 @@ class Objective:
     budget : int
         Evaluations allowed; the call that would exceed it raises BudgetExhausted.
     bounds : array_like (N, 2), optional
-        Box for the methods that need one; default [-5, 5]^N (DESIGN.md sec. 4).
+        Box for the methods that need one; default [-5, 5]^N (docs/design.md).
     start : array_like (N,), optional
         Common start; default forward difference embedded, (1, 0, ..., 0).
     vector_rule : bool

@@ -38,8 +38,8 @@ class State:
         Shown in tables and figures.
     bound : float or (float, float)
         Abort bound: a trial whose value leaves it is aborted (J = +inf). A single float b
-        means |x| <= b; a pair means lo <= x <= hi. The default never aborts on this state
-        (non-finite values always abort).
+        means ``|x| <= b``; a pair means ``lo <= x <= hi``. The default never aborts on this
+        state (non-finite values always abort).
     """
 
     name: str

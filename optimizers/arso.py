@@ -45,7 +45,7 @@ class ARSO(Optimizer):
       or restarts from a point drawn uniformly in ``objective.bounds`` with the initial mu,
       sigma and history (``restart = "random"``); the objective keeps the overall best. F is
       large because in a narrow valley, such as the one along lambda_0 + lambda_1 = 1 of the
-      aircraft problems, successes come thousands of trials apart (DESIGN.md sec. 5); a
+      aircraft problems, successes come thousands of trials apart (docs/design.md); a
       small F ends the search on the valley floor, far from its optimum.
     - ``sigma_floor = 0``: no floor. A floor s > 0 keeps every sigma_i >= s after Eq. (9)
       and changes the behaviour near convergence, so it is off unless asked for.

@@ -2,9 +2,10 @@
 
 One set of kernels per rhs and n, built on first use and kept for the process; compiled once
 per machine and loaded from the on-disk cache after that (:mod:`.kernel_cache`). Why numba:
-a Python loop of numpy calls costs ~560 us per aircraft6 evaluation, a CasADi call 20-65 us
-of overhead alone, a numba kernel ~5 us (DESIGN.md sec. 5; ``arso_bench bench`` measures it
-again on the machine at hand, with the compile and load times).
+a Python loop of numpy calls spends nearly all of an evaluation on per-call overhead, and a
+CasADi call's fixed overhead alone exceeds a numba kernel's whole evaluation (the
+documentation's design page, docs/design.md; ``arso_bench bench`` measures the paths on the
+machine at hand, with the compile and load times).
 
 The kernels themselves are the source text of :mod:`.kernel_source`.
 """
