@@ -51,6 +51,17 @@ def _options(parser: argparse.ArgumentParser):
         yield invocation, " ".join(text.split())
 
 
+def _usage(parser: argparse.ArgumentParser) -> str:
+    """The usage lines without argparse's "usage: " prefix, continuation lines dedented."""
+    prefix = "usage: "
+    lines = parser.format_usage().strip().splitlines()
+    if not lines[0].startswith(prefix):
+        return "\n".join(lines)
+    return "\n".join([lines[0][len(prefix):]]
+                     + [line[len(prefix):] if line.startswith(" " * len(prefix)) else line
+                        for line in lines[1:]])
+
+
 def _literal(text: str) -> nodes.literal_block:
     block = nodes.literal_block(text, text)
     block["language"] = "text"
@@ -71,7 +82,7 @@ class CliReference(SphinxDirective):
         try:
             from arso_bench.cli.main import build_parser
             parser = build_parser()
-            result = [_literal(parser.format_usage().strip())]
+            result = [_literal(_usage(parser))]
             overview = nodes.bullet_list()
             for name, sub, help_text in _subcommands(parser):
                 para = nodes.paragraph()
@@ -95,8 +106,7 @@ class CliReference(SphinxDirective):
         title += nodes.literal(f"arso-bench {name}", f"arso-bench {name}")
         section += title
         section += nodes.paragraph(text=(sub.description or help_text).strip())
-        usage = sub.format_usage().strip()
-        section += _literal(usage[len("usage: "):] if usage.startswith("usage: ") else usage)
+        section += _literal(_usage(sub))
         options = list(_options(sub))
         if options:
             dl = nodes.definition_list()
