@@ -11,6 +11,15 @@ from pathlib import Path
 
 import arso_bench
 
+try:  # the installed layout: the plugin folders live inside the arso_bench namespace
+    import arso_bench.optimizers  # noqa: F401
+    import arso_bench.problems  # noqa: F401
+except ImportError as exc:
+    raise RuntimeError(
+        f"arso_bench was imported from {Path(arso_bench.__file__).parent}, which lacks the "
+        "installed plugin packages: install the package (pip install \".[docs]\") and build "
+        "with python -P, which keeps the checkout off sys.path") from exc
+
 # The local extensions only; the package itself comes from the environment.
 sys.path.insert(0, str(Path(__file__).parent / "_ext"))
 
