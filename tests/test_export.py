@@ -95,9 +95,10 @@ def test_untraceable_problem_exports_the_operator_but_no_c_model(outside, tmp_pa
     assert (tmp_path / "arso_operator.c").exists() and not (tmp_path / "arso_rhs.c").exists()
 
 
-def _cli(*args, env=None):
-    return subprocess.run([sys.executable, "-m", "arso_bench", *args], capture_output=True,
-                          text=True, env=env)
+def _cli(*args, env=None, cwd=None):
+    # -P: the installed package, not the checkout's folder of the same name in the cwd.
+    return subprocess.run([sys.executable, "-P", "-m", "arso_bench", *args], capture_output=True,
+                          text=True, env=env, cwd=cwd)
 
 
 @needs_cc
@@ -120,6 +121,18 @@ def test_cli_export_check_from_a_store_cell(tmp_path):
     assert card["lambdas"] == best["lambdas"]
     assert "check: " in done.stdout and ": passed" in done.stdout
     assert f"sum(lambda) - 1 = {sum(best['lambdas']) - 1:.3g}" in done.stdout
+
+
+@needs_cc
+@pytest.mark.parametrize("relative", [True, False], ids=["relative", "absolute"])
+def test_cli_export_check_with_a_relative_or_absolute_out(tmp_path, relative):
+    # The compiler runs inside the output folder: a relative --out must not reach it as is.
+    out = "op" if relative else str(tmp_path / "op")
+    done = _cli("export", "--problem", "oscillator", "--lambdas", "1.5,-0.5", "--out", out,
+                "--check", cwd=tmp_path)
+    assert done.returncode == 0, done.stderr
+    assert ": passed" in done.stdout
+    assert (tmp_path / "op" / "build" / "arso_run").exists()
 
 
 def test_cli_out_that_cannot_be_created_is_one_line(tmp_path):

@@ -49,8 +49,10 @@ def compiler() -> str:
 
 
 def build(out: Path) -> Path:
-    """Compile ``out``'s C into ``out/build/arso_run``."""
+    """Compile ``out``'s C into ``out/build/arso_run``, returned as an absolute path."""
     cc = compiler()
+    # The compiler runs inside out, where a path relative to the caller's directory is wrong.
+    out = Path(out).resolve()
     missing = [s for s in SOURCES if not (out / s).exists()]
     if missing:
         raise ToolchainError(f"{out} has no {', '.join(missing)}: the model's C is only "
