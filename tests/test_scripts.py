@@ -1,0 +1,108 @@
+"""The scripts of scripts/, each run as a user runs it, in a fresh process outside the checkout.
+
+Each writes into a temporary file instead of results/, takes ``--quick`` where it offers it,
+and is held to a value that results/REPRODUCTION.md or results/README.md quotes.
+"""
+import re
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parent.parent
+SCRIPTS = ROOT / "scripts"
+RESULTS = ROOT / "results"
+
+pytestmark = pytest.mark.slow
+
+
+def run(tmp_path, name: str, *args: str) -> str:
+    """The script's output; what it wrote to --out must be what it printed."""
+    out = tmp_path / f"{name}.txt"
+    done = subprocess.run([sys.executable, str(SCRIPTS / f"{name}.py"), "--out", str(out),
+                           *args], cwd=tmp_path, capture_output=True, text=True, timeout=300)
+    assert done.returncode == 0, done.stderr
+    assert out.read_text() == done.stdout
+    return done.stdout
+
+
+def numbers(line: str) -> list[float]:
+    return [float(v) for v in re.findall(r"[-+]?\d+\.?\d*(?:e[-+]?\d+)?", line)]
+
+
+def kept_rows(path: Path, prefix: str) -> list[str]:
+    return [line for line in path.read_text().splitlines() if line.startswith(prefix)]
+
+
+def test_aircraft6_calibration_quick_gives_the_residuals_of_aircraft6s_docstring(tmp_path):
+    out = run(tmp_path, "aircraft6_calibration", "--quick")
+    line = next(x for x in out.splitlines() if x.startswith("target residuals"))
+    residuals = numbers(line.partition(":")[2])
+    assert residuals == pytest.approx([-0.021, -0.008, 0.019, 0.018, 0.0045, -0.0046, 0.023],
+                                      abs=1e-3)
+    assert "steps of 0.01 from (1.1, -0.10) that lower every J_i: 0.303 %" in out
+
+
+def test_claim_03_reference_error(tmp_path):
+    out = run(tmp_path, "reproduce_claim_03_reference_error")
+    rms = numbers(out.partition(":")[2])
+    assert rms == pytest.approx([9.7e-8, 5.5e-8, 1.2e-8, 2.8e-11, 1.1e-8, 1.1e-8], rel=0.05)
+
+
+def test_claim_03_milne_reynolds_from_the_reference(tmp_path):
+    out = run(tmp_path, "reproduce_claim_03_exact_start").splitlines()
+    J = numbers(out[0].partition(" J ")[2])
+    assert J == pytest.approx([9.0e-5, 3.0e-5, 7.8e-6, 1.4e-8, 4.9e-6, 5.7e-6], rel=0.03)
+    assert out[-1] == "aircraft6 T 0.5 m never aborted"
+    assert all("runs" in line for line in out[1:-1])
+
+
+def test_claim_09_j1_is_least_just_above_one(tmp_path):
+    out = run(tmp_path, "reproduce_claim_09")
+    assert out.strip() == "J1 least 0.557 ft at lambda_0 = 1.000205; J1(1) = 3.811 ft"
+
+
+def test_claim_10_nothing_dominates_the_papers_arso2_on_aircraft12(tmp_path):
+    out = run(tmp_path, "reproduce_claim_10", "--quick")
+    assert out.startswith("0 of 1681 grid points dominate")
+
+
+def test_claim_12_milne_reynolds_against_the_corrector_spacing(tmp_path):
+    out = {tuple(line.split()[:3]): line.split()[3:]
+           for line in run(tmp_path, "reproduce_claim_12").splitlines()[1:]}
+    aborted = {key for key, J in out.items() if J == ["aborted"]}
+    assert aborted == ({("aircraft6", "0.5", m) for m in ("5", "10", "never")}
+                       | {("aircraft12", "0.5", m) for m in ("1", "2", "3", "4", "5", "10", "never")}
+                       | {("aircraft12", "0.25", "never")})
+    assert float(out[("aircraft6", "0.5", "2")][0]) == pytest.approx(0.0102, rel=0.01)
+    assert float(out[("aircraft6", "0.25", "never")][0]) == pytest.approx(0.472, rel=0.01)
+
+
+def test_claim_13_milne_reynolds_calls_the_rhs_250_times_against_60(tmp_path):
+    out = run(tmp_path, "reproduce_claim_13", "--quick").splitlines()
+    # The times depend on the machine's load; the counts do not.
+    pattern = r"MR [\d.]+ ms, 250 calls; AB2 [\d.]+ ms, 60 calls; time ratio [\d.]+"
+    assert [line.split()[0] for line in out] == ["aircraft6", "aircraft12"]
+    assert all(re.fullmatch(r"\S+ " + pattern, line) for line in out)
+
+
+def test_claim_14_exponents_from_the_kept_summary(tmp_path):
+    out = run(tmp_path, "reproduce_claim_14", "--summary", str(RESULTS / "summary.csv"))
+    k = {line.split()[0]: float(line.split()[-1]) for line in out.splitlines()}
+    assert k["nlopt-crs2-lm"] == 2.09 and k["nelder-mead"] == 4.21
+    assert k["ipopt"] == 2.53 and k["nlopt-slsqp"] == 0.30
+
+
+def test_families_conditioning_quick_rewrites_the_kept_rows(tmp_path):
+    out = run(tmp_path, "families_conditioning", "--quick")
+    rows = [line for line in out.splitlines() if line.startswith("| oscillator | 2 |")]
+    assert len(rows) == 2
+    assert rows == kept_rows(RESULTS / "families" / "conditioning.md", "| oscillator | 2 |")
+
+
+def test_robust_training_objective_quick_rewrites_the_kept_rows(tmp_path):
+    out = run(tmp_path, "robust_training_objective", "--quick")
+    rows = [line for line in out.splitlines() if line.startswith("| aircraft6 |")]
+    assert len(rows) == 4
+    assert rows == kept_rows(RESULTS / "robust" / "training_objective.md", "| aircraft6 |")
