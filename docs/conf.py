@@ -4,7 +4,8 @@ Built from the repository root against the installed package (not the checkout):
 
     python -P -m sphinx -W --keep-going -b html docs docs/_build/html
 
-Nothing is fetched at build time: no intersphinx, no remote images.
+Nothing is fetched at build time or when a page is read: no intersphinx, no remote images,
+MathJax served from the build itself.
 """
 import sys
 from pathlib import Path
@@ -34,6 +35,7 @@ extensions = [
     "sphinx.ext.autodoc",
     "numpydoc",
     "arso_docs",
+    "sphinx-mathjax-offline",  # MathJax shipped with the pages: nothing is fetched to read them
 ]
 
 smartquotes = False  # option names such as --check stay two hyphens
