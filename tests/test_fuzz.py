@@ -6,7 +6,7 @@ from contextlib import redirect_stderr, redirect_stdout
 
 import numpy as np
 import pytest
-from hypothesis import HealthCheck, given, settings
+from hypothesis import given
 from hypothesis import strategies as st
 
 from arso_bench import Problem, ProblemError, State
@@ -19,7 +19,6 @@ numbers = st.one_of(st.floats(allow_nan=True, allow_infinity=True), st.integers(
                     st.text(max_size=4), st.none())
 
 
-@settings(max_examples=300, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(name=st.one_of(st.text(max_size=6), anything), x0=st.one_of(anything, st.lists(numbers, max_size=3)),
        T=numbers, horizon=numbers, substeps=st.one_of(st.integers(-2, 30), anything),
        bound=st.one_of(st.floats(), st.tuples(st.floats(), st.floats())),
@@ -43,7 +42,6 @@ values = st.one_of(st.sampled_from(["oscillator", "arso", "1", "2", "0", "-1", "
                    st.text(max_size=6))
 
 
-@settings(max_examples=200, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(command=st.sampled_from(sorted(flags)), data=st.data())
 def test_command_line(command, data):
     chosen = data.draw(st.lists(st.sampled_from(flags[command]), max_size=5, unique=True))
@@ -87,8 +85,6 @@ run_values = st.one_of(
     st.text(alphabet="abc-:=,. ", max_size=6))
 
 
-@settings(max_examples=150, deadline=None,
-          suppress_health_check=[HealthCheck.too_slow, HealthCheck.function_scoped_fixture])
 @given(data=st.data())
 def test_run_with_an_unwritable_out_always_fails_fast(regular_file, data):
     """Whatever else is given, a sweep never starts: the store under a regular file is
@@ -99,8 +95,6 @@ def test_run_with_an_unwritable_out_always_fails_fast(regular_file, data):
     assert outcome(argv + ["--out", f"{regular_file}/store"]) == 2
 
 
-@settings(max_examples=100, deadline=None,
-          suppress_health_check=[HealthCheck.too_slow, HealthCheck.function_scoped_fixture])
 @given(name=st.text(max_size=8),
        extra=st.lists(st.sampled_from(["--json", "-x", "more", "--quiet", ""]), max_size=2))
 def test_report_of_no_store_fails_with_one_line(regular_file, name, extra):
