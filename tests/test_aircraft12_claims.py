@@ -13,6 +13,7 @@ def arso2():
     return optimize("aircraft12", "arso", 2, seed=1, budget=BUDGET, options=dict(F=BUDGET))
 
 
+@pytest.mark.slow
 def test_arso2_beats_forward_difference_and_delayed_tustin_on_every_component(arso2):
     # "the ARSO-2 results are better than the forward difference and delayed Tustin results
     # in each entry" (Table 2b; delayed Tustin at T = 0.25 s)

@@ -41,6 +41,7 @@ def test_alpha_loop_starts_at_rest(problem):
     assert xdot[4] == 0.0 and xdot[5] == pytest.approx(0.0, abs=1e-15)
 
 
+@pytest.mark.slow
 def test_delayed_tustin_at_half_a_second_aborts_quietly(problem):
     with warnings.catch_warnings():
         warnings.simplefilter("error")

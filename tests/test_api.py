@@ -87,6 +87,7 @@ def test_seed_budget_and_n_of_the_wrong_kind_are_refused_by_name(kwargs, refusal
         optimize("oscillator", "nelder-mead", kwargs.pop("n_params"), **kwargs)
 
 
+@pytest.mark.slow
 def test_a_seed_sequence_and_its_integer_give_the_same_run():
     a = optimize("oscillator", "arso", 2, seed=np.random.SeedSequence(7), budget=60)
     b = optimize("oscillator", "arso", 2, seed=7, budget=60)

@@ -288,6 +288,7 @@ def arso2_lambdas():
     return np.array([r.lambdas for r in results])
 
 
+@pytest.mark.slow
 def test_arso2_on_aircraft6_median_within_004_of_adams_bashforth_2(arso2_lambdas):
     median = np.median(arso2_lambdas, axis=0)
     assert np.max(np.abs(median - AB2)) <= 0.04, f"median {median.round(5).tolist()}"

@@ -367,6 +367,7 @@ def test_bad_input(case, paths, tmp_path, capsys):
     check(*in_process(filled(argv, paths, tmp_path), capsys), filled(says, paths, tmp_path))
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("case", sorted(GENERATED))
 def test_generated_bad_input(case, paths, tmp_path, capsys, request):
     argv, says = GENERATED[case]
@@ -389,6 +390,7 @@ def outcomes(paths, tmp_path_factory):
         return dict(pool.map(one, SUBPROCESS)), tmp
 
 
+@pytest.mark.process
 @pytest.mark.parametrize("case", SUBPROCESS)
 def test_bad_input_in_a_process_of_its_own(case, outcomes, paths):
     done, tmp = outcomes
@@ -407,6 +409,7 @@ def cut_store(local_store, directory):
     return [l for l in read_lines(local_store / "runs.jsonl") if l["run_id"] in planned]
 
 
+@pytest.mark.slow
 def test_cut_off_last_line_costs_one_warning_and_no_run(local_store, tmp_path, capsys):
     directory = tmp_path / "store"
     records = cut_store(local_store, directory)

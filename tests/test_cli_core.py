@@ -1,6 +1,8 @@
 """The commands of the core engine: list, evaluate, bench, as a user runs them."""
 import json
 
+import pytest
+
 from commands import in_process
 
 
@@ -14,6 +16,7 @@ def test_list_shows_builtin_problems():
     assert "aircraft6" in out.stdout and "oscillator" in out.stdout
 
 
+@pytest.mark.slow
 def test_evaluate_json_aircraft6_delayed_tustin_unstable_at_half_second():
     out = cli("evaluate", "--problem", "aircraft6", "--operators", "fd,ab2,delayed-tustin", "--json")
     assert out.returncode == 0, out.stderr
@@ -32,6 +35,7 @@ def test_evaluate_milne_reynolds_costs_two_evaluations_per_step():
     assert r["derivative_evals_per_second"] == 8.0 and not r["aborted"]
 
 
+@pytest.mark.slow
 def test_bench_reports_every_path_against_the_naive_loop():
     out = cli("bench", "--problem", "oscillator", "--json")
     assert out.returncode == 0, out.stderr

@@ -42,6 +42,7 @@ def ok(cwd: Path, *args: str) -> str:
     return done.stdout
 
 
+@pytest.mark.process
 def test_the_fresh_process_imports_the_installed_package(tmp_path):
     done = subprocess.run([sys.executable, "-P", "-c", "import arso_bench; print(arso_bench.__file__)"],
                           cwd=tmp_path, capture_output=True, text=True, timeout=60)
@@ -50,6 +51,7 @@ def test_the_fresh_process_imports_the_installed_package(tmp_path):
     assert not path.is_relative_to(ROOT)
 
 
+@pytest.mark.process
 @pytest.mark.parametrize("command", COMMANDS)
 def test_help(tmp_path, command):
     out = ok(tmp_path, command, "--help")
@@ -71,6 +73,7 @@ def test_every_command_has_a_real_call():
     assert sorted(REAL_CALLS) == sorted(COMMANDS)
 
 
+@pytest.mark.process
 @real_call("list")
 def test_list(tmp_path):
     out = ok(tmp_path, "list")
@@ -78,6 +81,7 @@ def test_list(tmp_path):
     assert "  oscillator " in out and "  nelder-mead " in out
 
 
+@pytest.mark.process
 @real_call("evaluate")
 def test_evaluate(tmp_path):
     result, = json.loads(ok(tmp_path, "evaluate", "--problem", "oscillator", "--operators",
@@ -86,6 +90,7 @@ def test_evaluate(tmp_path):
     assert not result["aborted"] and result["derivative_evals_per_second"] == 2.0
 
 
+@pytest.mark.process
 @real_call("optimize")
 def test_optimize(tmp_path):
     r = json.loads(ok(tmp_path, "optimize", "--problem", "oscillator", "--optimizer",
@@ -93,12 +98,14 @@ def test_optimize(tmp_path):
     assert r["score"] == pytest.approx(-0.92218, abs=1e-5) and r["evaluations"] <= 50
 
 
+@pytest.mark.process
 @real_call("bench")
 def test_bench(tmp_path):
     r = json.loads(ok(tmp_path, "bench", "--problem", "oscillator", "--params", "1", "--json"))
     assert r["steps"] == 60 and 0 < r["compiled_us"] < r["naive_us"]
 
 
+@pytest.mark.process
 @real_call("generalize")
 def test_generalize(tmp_path):
     r = json.loads(ok(tmp_path, "generalize", "--problem", "vanderpol", "--train", "input1",
@@ -108,6 +115,7 @@ def test_generalize(tmp_path):
     assert test["test"] == "input2" and test["same_order"]
 
 
+@pytest.mark.process
 @real_call("run", "report")
 def test_run_then_report(tmp_path):
     # One test for both, so that the sweep report reads is made once, in one worker.
@@ -122,6 +130,7 @@ def test_run_then_report(tmp_path):
     assert float(row["best_known"]) == pytest.approx(record["score"], abs=1e-12)
 
 
+@pytest.mark.process
 @real_call("stability")
 def test_stability(tmp_path):
     r = json.loads(ok(tmp_path, "stability", "--problem", "oscillator", "--operator", "ab2",
@@ -129,6 +138,7 @@ def test_stability(tmp_path):
     assert r["verdict"] == "stable" and r["samples"] == 60 and r["worst_margin"] < 0
 
 
+@pytest.mark.process
 @real_call("export")
 def test_export(tmp_path):
     args = ("export", "--problem", "oscillator", "--operator", "ab2", "--out", "rel", "--check")
@@ -142,6 +152,7 @@ def test_export(tmp_path):
         assert done.stderr.startswith("arso-bench: error: --check: no C compiler found")
 
 
+@pytest.mark.process
 @real_call("simulate")
 def test_simulate(tmp_path):
     r = json.loads(ok(tmp_path, "simulate", "--problem", "oscillator", "--operator", "ab2",
@@ -151,6 +162,7 @@ def test_simulate(tmp_path):
     assert len(rows) == 1 + r["samples"] + 1  # the header, then x(0..M)
 
 
+@pytest.mark.process
 @real_call("pareto")
 def test_pareto(tmp_path):
     r = json.loads(ok(tmp_path, "pareto", "--problem", "oscillator", "--grid", "20",
@@ -160,6 +172,7 @@ def test_pareto(tmp_path):
     assert all(max(J[i] / r["J_fd"][i] for i in range(2)) < 1 for J in r["set"]["J"])
 
 
+@pytest.mark.process
 @real_call("work-precision")
 def test_work_precision(tmp_path):
     r = json.loads(ok(tmp_path, "work-precision", "--problem", "oscillator", "--budget", "20",
@@ -168,6 +181,7 @@ def test_work_precision(tmp_path):
     assert all((tmp_path / f).exists() for f in r["files"])
 
 
+@pytest.mark.process
 @real_call("dynamic-errors")
 def test_dynamic_errors(tmp_path):
     method, = json.loads(ok(tmp_path, "dynamic-errors", "--operators", "ab2", "--json"))["methods"]

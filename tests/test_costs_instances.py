@@ -1,9 +1,10 @@
 """The cost model and the instances of a sweep: in the run specs, charged, reproducible."""
 import numpy as np
+import pytest
 
 from arso_bench import get_problem, performance_index
-from arso_bench.harness.plan import plan, RunSpec
 from arso_bench.harness.instances import SPREAD, instance_start
+from arso_bench.harness.plan import RunSpec, plan
 from arso_bench.harness.record import execute
 
 
@@ -39,6 +40,7 @@ def test_a_run_is_charged_its_specs_costs():
     assert record["evaluations"] - counted["evaluations"] == (10 - 2) * g
 
 
+@pytest.mark.slow
 def test_instance_starts_are_stable_reproducible_and_differ_by_seed():
     p = get_problem("aircraft6")
     starts = [instance_start(p, 2, seed) for seed in (1, 2, 3)]

@@ -1,4 +1,5 @@
 """The same specs on a real Dask cluster give the same records as the local executor."""
+import pytest
 import json
 import logging
 
@@ -12,6 +13,7 @@ from sweeps import BAD, comparable, comparable_trace, read_lines, small_plan
 
 
 
+@pytest.mark.slow
 def test_dask_records_equal_local_ones(local_store, tmp_path):
     cluster = LocalCluster(n_workers=2, threads_per_worker=1, processes=True, host="127.0.0.1",
                            dashboard_address=None, silence_logs=logging.ERROR)

@@ -84,6 +84,7 @@ def _math_oscillator():
     return dataclasses.replace(base, name="oscillator-math", rhs=rhs)
 
 
+@pytest.mark.slow
 def test_a_broken_symbolic_path_is_an_error_not_a_zero():
     problem = _math_oscillator()
     o = Objective(problem, 2, budget=100)

@@ -80,6 +80,8 @@ def _cli(env, *args):
     return in_a_process(*args, env=env)
 
 
+@pytest.mark.process
+@pytest.mark.slow
 def test_cli_evaluate_and_optimize_say_why_every_operator_aborts(outside):
     env = outside_package.write(outside)
     done = _cli(env, "evaluate", "--problem", "motor", "--operators", "fd,ab2")
@@ -98,6 +100,7 @@ def test_cli_evaluate_and_optimize_say_why_every_operator_aborts(outside):
     assert "the start 1.0, 0.0 aborted: i left its bounds" in done.stdout
 
 
+@pytest.mark.process
 def test_cli_stability_names_the_continuous_growth(outside):
     done = _cli(outside_package.write(outside), "stability", "--problem", "vdp", "--operator",
                 "ab2")

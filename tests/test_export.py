@@ -35,6 +35,7 @@ def outside(tmp_path, monkeypatch):
     return tmp_path / "pkg"
 
 
+@pytest.mark.slow
 @needs_cc
 @pytest.mark.parametrize("name, lambdas", [("aircraft6", ARSO2), ("aircraft12", AB3),
                                            ("vdp", (1.5, -0.5))])
@@ -99,6 +100,7 @@ def _cli(*args, env=None, cwd=None):
     return in_a_process(*args, env=env, cwd=cwd)
 
 
+@pytest.mark.process
 @needs_cc
 def test_cli_export_check_from_a_store_cell(tmp_path):
     specs = [RunSpec("oscillator", "nelder-mead", (), 2, seed, 60) for seed in (1, 2)]
@@ -121,6 +123,7 @@ def test_cli_export_check_from_a_store_cell(tmp_path):
     assert f"sum(lambda) - 1 = {sum(best['lambdas']) - 1:.3g}" in done.stdout
 
 
+@pytest.mark.process
 @needs_cc
 @pytest.mark.parametrize("relative", [True, False], ids=["relative", "absolute"])
 def test_cli_export_check_with_a_relative_or_absolute_out(tmp_path, relative):
@@ -133,6 +136,7 @@ def test_cli_export_check_with_a_relative_or_absolute_out(tmp_path, relative):
     assert (tmp_path / "op" / "build" / "arso_run").exists()
 
 
+@pytest.mark.process
 def test_cli_out_that_cannot_be_created_is_one_line(tmp_path):
     (tmp_path / "file").write_text("")
     done = _cli("export", "--problem", "oscillator", "--operator", "ab2", "--out",
@@ -142,6 +146,7 @@ def test_cli_out_that_cannot_be_created_is_one_line(tmp_path):
         done.stderr
 
 
+@pytest.mark.process
 def test_cli_check_without_a_compiler_refuses_in_one_line(tmp_path):
     env = {k: v for k, v in os.environ.items() if k != "CC"}
     env["PATH"] = str(tmp_path)  # nothing on it

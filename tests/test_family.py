@@ -119,6 +119,7 @@ def test_cli_refuses_in_one_line(capsys, argv, message):
     assert code == 2 and message in err and err.count("\n") == 1
 
 
+@pytest.mark.slow
 def test_run_sweeps_families_into_one_report(tmp_path):
     out = tmp_path / "store"
     assert main(["run", "--optimizers", "nelder-mead", "--problems", "oscillator", "--params",

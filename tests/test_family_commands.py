@@ -124,6 +124,7 @@ def two_family_store(tmp_path_factory):
     return path, records
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("family", ["free", "consistent"])
 def test_export_takes_the_store_runs_of_its_family(two_family_store, tmp_path, capsys, family):
     path, records = two_family_store

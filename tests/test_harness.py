@@ -39,6 +39,7 @@ def crash_on_seed_7(spec):
     return work(spec)
 
 
+@pytest.mark.slow
 def test_worker_death_is_recorded_and_the_sweep_goes_on():
     crasher = RunSpec("oscillator", "arso", (), 2, 7, BUDGET)
     specs = small_plan()[:2] + [crasher] + small_plan()[2:4]
@@ -67,6 +68,7 @@ def test_local_sweep_records_every_run_and_the_error(local_store):
     assert all(len(r["lambdas"]) == r["N"] and r["score"] < 0 for r in good)
 
 
+@pytest.mark.slow
 def test_report_is_rebuilt_identically_from_the_files(local_store, tmp_path):
     copy = tmp_path / local_store.name
     copy.mkdir()
@@ -135,6 +137,8 @@ def test_existing_store_needs_resume(local_store, tmp_path, capsys):
     assert "--resume" in capsys.readouterr().err
 
 
+@pytest.mark.process
+@pytest.mark.slow
 def test_resume_after_sigkill_loses_and_duplicates_nothing(tmp_path):
     directory = tmp_path / "store"
     names = ",".join(dict.fromkeys(name for name, _ in OPTIMIZERS))

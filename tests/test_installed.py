@@ -53,12 +53,14 @@ def lint(cwd, pythonpath=None):
                           cwd=cwd, env=env, capture_output=True, text=True)
 
 
+@pytest.mark.process
 def test_imports_run_down_the_layers(tmp_path):
     done = lint(tmp_path)
     assert done.returncode == 0, done.stdout + done.stderr
     assert "2 kept, 0 broken" in done.stdout
 
 
+@pytest.mark.process
 @pytest.mark.parametrize("module, upward", [
     ("engine/naive.py", "from ..registry import get_problem"),       # a layer above
     ("engine/memo.py", "from .. import __version__"),                 # through the root

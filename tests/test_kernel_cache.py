@@ -102,6 +102,7 @@ def isolated(tmp_path, monkeypatch):
     return tmp_path
 
 
+@pytest.mark.slow
 def test_key_follows_module_constant_and_closure(isolated):
     write_module(isolated / "m", 2.0)
     module = import_module(isolated / "m", "spring_key")
@@ -121,6 +122,8 @@ def test_key_follows_module_constant_and_closure(isolated):
     assert grid(module.problem(module.damped(0.4))).kernels.key == grid(c1).kernels.key
 
 
+@pytest.mark.process
+@pytest.mark.slow
 def test_second_process_loads_and_an_edited_constant_gives_a_new_J(isolated):
     folder, cache = isolated / "m", isolated / "cache"
     write_module(folder, 2.0)
@@ -140,6 +143,8 @@ def test_second_process_loads_and_an_edited_constant_gives_a_new_J(isolated):
     assert not np.allclose(edited["J"], second["J"])
 
 
+@pytest.mark.process
+@pytest.mark.slow
 def test_off_switch_compiles_in_memory(isolated):
     folder, cache = isolated / "m", isolated / "cache"
     write_module(folder, 2.0)
@@ -149,6 +154,8 @@ def test_off_switch_compiles_in_memory(isolated):
     np.testing.assert_allclose(off["J"], expected(folder, 2.0, "spring_c"), rtol=1e-12)
 
 
+@pytest.mark.process
+@pytest.mark.slow
 def test_two_processes_filling_the_cache_at_once_agree(isolated):
     folder, cache = isolated / "m", isolated / "cache"
     write_module(folder, 2.0)
@@ -163,6 +170,8 @@ def test_two_processes_filling_the_cache_at_once_agree(isolated):
     assert run(folder, cache)["stats"].get("hits", 0) == 1  # what they left is whole
 
 
+@pytest.mark.process
+@pytest.mark.slow
 def test_damaged_entries_are_compiled_again(isolated):
     folder, cache = isolated / "m", isolated / "cache"
     write_module(folder, 2.0)

@@ -1,4 +1,5 @@
 """numba.njit on first call: importing stays cheap, the first call compiles the whole module."""
+import pytest
 import importlib.util
 import subprocess
 import sys
@@ -60,6 +61,7 @@ def test_the_cache_switch_reaches_numba(tmp_path, monkeypatch):
     assert type(m.half._cache).__name__ == "FunctionCache"  # numba's on-disk cache
 
 
+@pytest.mark.process
 def test_importing_the_package_and_its_cli_does_not_import_numba():
     code = ("import sys, arso_bench, arso_bench.scoring, arso_bench.linear.screen, "
             "arso_bench.analysis.hypervolume, arso_bench.cli.main; "

@@ -77,6 +77,7 @@ def kill_and_count_survivors(sweep, workers, signum=signal.SIGKILL) -> dict:
             os.kill(pid, signal.SIGKILL)
 
 
+@pytest.mark.process
 @pytest.mark.skipif(not Path("/proc/self/stat").exists(), reason="reads processes from /proc")
 def test_sigkill_of_a_local_sweep_leaves_no_process(tmp_path):
     sweep = start(LONG + ["--out", str(tmp_path / "store")], tmp_path)
@@ -84,6 +85,7 @@ def test_sigkill_of_a_local_sweep_leaves_no_process(tmp_path):
     assert sweep.returncode == -signal.SIGKILL
 
 
+@pytest.mark.process
 @pytest.mark.skipif(not Path("/proc/self/stat").exists(), reason="reads processes from /proc")
 def test_ctrl_c_of_a_local_sweep_stops_every_process_and_leaks_no_semaphore(tmp_path):
     store = tmp_path / "store"
@@ -95,6 +97,7 @@ def test_ctrl_c_of_a_local_sweep_stops_every_process_and_leaks_no_semaphore(tmp_
         "arso-bench: interrupted"]
 
 
+@pytest.mark.process
 @pytest.mark.skipif(not Path("/proc/self/stat").exists(), reason="reads processes from /proc")
 def test_sigkill_of_a_dask_sweep_leaves_no_process(tmp_path):
     pytest.importorskip("distributed")
@@ -105,6 +108,8 @@ def test_sigkill_of_a_dask_sweep_leaves_no_process(tmp_path):
     assert survivors == {}
 
 
+@pytest.mark.process
+@pytest.mark.slow
 def test_a_finished_sweep_leaks_no_semaphore(tmp_path):
     argv = ["run", "--optimizers", "arso,nelder-mead", "--problems", "oscillator", "--params",
             "1", "--seeds", "2", "--budget", "300", "--jobs", "2", "--quiet",

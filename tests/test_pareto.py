@@ -95,6 +95,7 @@ def test_simplex_lattice():
         assert len(W) == comb(H + n - 1, n - 1) and (len(W) <= most or H == 1)
 
 
+@pytest.mark.slow
 def test_reference_set_is_mutually_non_dominated(pset, oscillator):
     f = pset.f
     assert len(f) >= 2 and np.isfinite(f).all()

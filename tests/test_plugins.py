@@ -46,6 +46,7 @@ def test_unknown_name_lists_installed_and_suggests():
         Registry("arso_bench.problems", "problem").load("aircraft7")
 
 
+@pytest.mark.process
 def test_the_distribution_adds_one_top_level_name(tmp_path):
     """Installed, problems/ and optimizers/ live inside arso_bench: no user's own ``problems``
     or ``optimizers`` package can collide with ours."""

@@ -10,6 +10,7 @@ def cstr_facts():
     return problem_facts("cstr")
 
 
+@pytest.mark.slow
 def test_a_problem_without_published_data_gets_classical_columns_at_its_own_T(cstr_facts):
     T = cstr_facts["T"]
     ops = [(o["operator"], o["T"]) for o in cstr_facts["classical"]]

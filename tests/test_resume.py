@@ -1,5 +1,6 @@
 """Resume: a plan may grow what is stored but never change it; error records can be retried;
 both executors retry a run whose worker died by the same rule."""
+import pytest
 import json
 import os
 import tempfile
@@ -22,6 +23,7 @@ def _records(directory):
     return [json.loads(line) for line in (directory / "runs.jsonl").read_text().splitlines()]
 
 
+@pytest.mark.slow
 def test_resume_with_another_plan_is_refused_in_one_line(tmp_path, capsys):
     directory = tmp_path / "store"
     assert main(_argv(directory)) == 0
@@ -35,6 +37,7 @@ def test_resume_with_another_plan_is_refused_in_one_line(tmp_path, capsys):
     assert (directory / "runs.jsonl").read_bytes() == before
 
 
+@pytest.mark.slow
 def test_resume_may_add_seeds(tmp_path):
     directory = tmp_path / "store"
     assert main(_argv(directory)) == 0
@@ -52,6 +55,7 @@ def _store_with_one_error(directory):
     return specs
 
 
+@pytest.mark.slow
 def test_retry_errors_runs_them_again_and_the_new_record_supersedes(tmp_path):
     directory = tmp_path / "store"
     specs = _store_with_one_error(directory)

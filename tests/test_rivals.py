@@ -20,6 +20,7 @@ def records():
     return [execute(spec)[0] for spec in specs]
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("N", [2, 4])
 @pytest.mark.parametrize("name", RIVALS)
 def test_rival_reaches_the_best_known_score(records, name, N):

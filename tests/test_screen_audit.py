@@ -65,6 +65,7 @@ def test_the_audit_time_is_not_the_methods():
     assert 0 < r.wall_seconds <= elapsed - objective.audit_seconds
 
 
+@pytest.mark.slow
 def test_sweep_with_the_screen_reports_exact_counts(tmp_path, capsys):
     out = tmp_path / "store"
     assert main(["run", "--optimizers", "arso", "--problems", "aircraft12", "--params", "1",

@@ -35,6 +35,7 @@ def kept_rows(path: Path, prefix: str) -> list[str]:
     return [line for line in path.read_text().splitlines() if line.startswith(prefix)]
 
 
+@pytest.mark.process
 def test_aircraft6_calibration_quick_gives_the_residuals_of_aircraft6s_docstring(tmp_path):
     out = run(tmp_path, "aircraft6_calibration", "--quick")
     line = next(x for x in out.splitlines() if x.startswith("target residuals"))
@@ -44,12 +45,14 @@ def test_aircraft6_calibration_quick_gives_the_residuals_of_aircraft6s_docstring
     assert "steps of 0.01 from (1.1, -0.10) that lower every J_i: 0.303 %" in out
 
 
+@pytest.mark.process
 def test_claim_03_reference_error(tmp_path):
     out = run(tmp_path, "reproduce_claim_03_reference_error")
     rms = numbers(out.partition(":")[2])
     assert rms == pytest.approx([9.7e-8, 5.5e-8, 1.2e-8, 2.8e-11, 1.1e-8, 1.1e-8], rel=0.05)
 
 
+@pytest.mark.process
 def test_claim_03_milne_reynolds_from_the_reference(tmp_path):
     out = run(tmp_path, "reproduce_claim_03_exact_start").splitlines()
     J = numbers(out[0].partition(" J ")[2])
@@ -58,16 +61,19 @@ def test_claim_03_milne_reynolds_from_the_reference(tmp_path):
     assert all("runs" in line for line in out[1:-1])
 
 
+@pytest.mark.process
 def test_claim_09_j1_is_least_just_above_one(tmp_path):
     out = run(tmp_path, "reproduce_claim_09")
     assert out.strip() == "J1 least 0.557 ft at lambda_0 = 1.000205; J1(1) = 3.811 ft"
 
 
+@pytest.mark.process
 def test_claim_10_nothing_dominates_the_papers_arso2_on_aircraft12(tmp_path):
     out = run(tmp_path, "reproduce_claim_10", "--quick")
     assert out.startswith("0 of 1681 grid points dominate")
 
 
+@pytest.mark.process
 def test_claim_12_milne_reynolds_against_the_corrector_spacing(tmp_path):
     out = {tuple(line.split()[:3]): line.split()[3:]
            for line in run(tmp_path, "reproduce_claim_12").splitlines()[1:]}
@@ -79,6 +85,7 @@ def test_claim_12_milne_reynolds_against_the_corrector_spacing(tmp_path):
     assert float(out[("aircraft6", "0.25", "never")][0]) == pytest.approx(0.472, rel=0.01)
 
 
+@pytest.mark.process
 def test_claim_13_milne_reynolds_calls_the_rhs_250_times_against_60(tmp_path):
     out = run(tmp_path, "reproduce_claim_13", "--quick").splitlines()
     # The times depend on the machine's load; the counts do not.
@@ -87,6 +94,7 @@ def test_claim_13_milne_reynolds_calls_the_rhs_250_times_against_60(tmp_path):
     assert all(re.fullmatch(r"\S+ " + pattern, line) for line in out)
 
 
+@pytest.mark.process
 def test_claim_14_exponents_from_the_kept_summary(tmp_path):
     out = run(tmp_path, "reproduce_claim_14", "--summary", str(RESULTS / "summary.csv"))
     k = {line.split()[0]: float(line.split()[-1]) for line in out.splitlines()}
@@ -94,6 +102,7 @@ def test_claim_14_exponents_from_the_kept_summary(tmp_path):
     assert k["ipopt"] == 2.53 and k["nlopt-slsqp"] == 0.30
 
 
+@pytest.mark.process
 def test_families_conditioning_quick_rewrites_the_kept_rows(tmp_path):
     out = run(tmp_path, "families_conditioning", "--quick")
     rows = [line for line in out.splitlines() if line.startswith("| oscillator | 2 |")]
@@ -101,6 +110,7 @@ def test_families_conditioning_quick_rewrites_the_kept_rows(tmp_path):
     assert rows == kept_rows(RESULTS / "families" / "conditioning.md", "| oscillator | 2 |")
 
 
+@pytest.mark.process
 def test_robust_training_objective_quick_rewrites_the_kept_rows(tmp_path):
     out = run(tmp_path, "robust_training_objective", "--quick")
     rows = [line for line in out.splitlines() if line.startswith("| aircraft6 |")]

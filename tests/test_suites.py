@@ -71,6 +71,7 @@ def test_instance_syntax():
             get_problem(bad)
 
 
+@pytest.mark.slow
 def test_random_inputs_are_seeded_scaled_and_band_limited():
     scale = RandomInput(center=(320.0, 1.0), amplitude=(5.0, 0.2), cutoff=2.0)
     t = np.linspace(0.0, 10.0, 2001)

@@ -43,6 +43,8 @@ class Flaky(Optimizer):
 '''
 
 
+@pytest.mark.process
+@pytest.mark.slow
 def test_optimizer_raising_mid_run_is_an_error_record_and_the_sweep_goes_on(tmp_path):
     site = tmp_path / "site"
     info = site / "flaky-0.1.dist-info"
@@ -70,6 +72,7 @@ def test_optimizer_raising_mid_run_is_an_error_record_and_the_sweep_goes_on(tmp_
     assert "| flaky | 1 | FloatingPointError: diverged at N = 2 |" in report
 
 
+@pytest.mark.slow
 def test_report_of_a_sweep_whose_every_run_failed_warns_nothing(local_store, tmp_path):
     with Store(tmp_path, writable=True) as store:
         for spec in small_plan():
@@ -113,6 +116,7 @@ def kill_a_busy_worker(client, pids, killed):
         time.sleep(0.005)
 
 
+@pytest.mark.slow
 def test_dask_worker_killed_mid_sweep_loses_no_run(local_store, tmp_path):
     cluster = LocalCluster(n_workers=2, threads_per_worker=1, processes=True, host="127.0.0.1",
                            dashboard_address=None, silence_logs=logging.CRITICAL)

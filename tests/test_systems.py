@@ -29,6 +29,7 @@ def eigenvalues(name):
     return np.linalg.eigvals(jacobian(P, P.x0, P.control(0.0)))
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("name", SYSTEMS)
 def test_reference_agrees_with_dop853(name):
     P = get_problem(name)
@@ -43,6 +44,7 @@ def test_reference_agrees_with_dop853(name):
     assert np.all(err < 1e-3 * performance_index(P, [1.5, -0.5]))
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("name", SYSTEMS)
 def test_three_paths_agree(name):
     P = get_problem(name)

@@ -1,4 +1,5 @@
 """A third-party optimizer, pip-installed from its own tiny package, is found and run by name."""
+import pytest
 import importlib
 import subprocess
 import sys
@@ -98,6 +99,7 @@ def pip(*args):
     assert done.returncode == 0, done.stderr
 
 
+@pytest.mark.process
 def test_installed_plugin_is_found_and_runs_and_is_gone_off_its_path(tmp_path, monkeypatch):
     package, site = tmp_path / "package", tmp_path / "site"
     package.mkdir()

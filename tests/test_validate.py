@@ -34,6 +34,7 @@ def test_traceable_problems_pass_every_path(outside, name, capsys):
     assert "warning" not in capsys.readouterr().err
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("name", sorted(UNTRACEABLE))
 def test_untraceable_rhs_loads_with_gradients_and_linearisation_refused(outside, name, capsys):
     problem = get_problem(name)
@@ -101,6 +102,7 @@ def test_rhs_returning_a_list_is_refused_saying_what_it_returned(outside):
         get_problem("vdp-list")
 
 
+@pytest.mark.process
 @pytest.mark.parametrize("command", [
     ["optimize", "--problem", "vdp-branch", "--optimizer", "ipopt", "--budget", "100"],
     ["stability", "--problem", "vdp-max", "--operator", "ab2"]])
