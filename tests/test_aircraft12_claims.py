@@ -23,6 +23,7 @@ def test_arso2_beats_forward_difference_and_delayed_tustin_on_every_component(ar
     assert np.all(J < performance_index(p.with_T(0.25), np.array([0.5, 0.5])))
 
 
+@pytest.mark.slow
 def test_arso3_started_from_arso2_gives_no_improvement(arso2):
     # "A third optimization, using the results of ARSO-2 as initial conditions, was
     # attempted, but no improvement in the value of the cost function was obtained."

@@ -294,11 +294,13 @@ def test_arso2_on_aircraft6_median_within_004_of_adams_bashforth_2(arso2_lambdas
     assert np.max(np.abs(median - AB2)) <= 0.04, f"median {median.round(5).tolist()}"
 
 
+@pytest.mark.slow
 def test_arso2_on_aircraft6_eight_of_ten_within_01_of_adams_bashforth_2(arso2_lambdas):
     distance = np.max(np.abs(arso2_lambdas - AB2), axis=1)
     assert np.sum(distance <= 0.1) >= 8, f"final lambdas {arso2_lambdas.round(5).tolist()}"
 
 
+@pytest.mark.slow
 def test_arso2_on_aircraft6_ends_consistent_and_better_than_forward_difference(arso2_lambdas):
     # Consistency (sum of lambdas 1) is what keeps the range error from growing with t.
     assert np.all(np.abs(arso2_lambdas.sum(axis=1) - 1.0) < 1e-4)
