@@ -12,6 +12,7 @@ import sys
 import pytest
 from hypothesis import HealthCheck, settings
 
+from builtin import builtin
 from sweeps import swept
 
 # The fast tier explores less; CI (HYPOTHESIS_PROFILE=ci) explores as much as the contracts
@@ -26,10 +27,6 @@ settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "dev"))
 HEAVY = ("local_store", "arso2_lambdas", "arso2", "records", "outcomes", "paths",
          "two_family_store", "points", "cstr_facts", "pset")
 
-# The problems most tests evaluate: their kernels are compiled once, before any worker starts,
-# so that two workers do not compile the same kernel at once.
-WARM = ("oscillator", "aircraft6", "aircraft12", "vanderpol")
-
 
 def pytest_collection_modifyitems(config, items):
     for item in items:
@@ -39,18 +36,20 @@ def pytest_collection_modifyitems(config, items):
 
 
 def pytest_sessionstart(session):
-    """Compile the kernels of WARM into the on-disk cache, in the controller only (xdist's
-    workers have ``workerinput``), one process per problem, two at a time."""
+    """Compile the kernels of every built-in problem into the on-disk kernel cache before any
+    xdist worker starts, so that two workers do not compile the same kernel at once: in the
+    controller only (workers have ``workerinput``), half the problems in each of two
+    processes. On a machine whose cache holds them already this costs a second or two."""
     if hasattr(session.config, "workerinput") or os.environ.get("ARSO_BENCH_CACHE") == "0":
         return
-    code = "import sys, arso_bench as a; a.J_scale(a.get_problem(sys.argv[1]))"
-    pending = list(WARM)
-    running = []
-    while pending or running:
-        while pending and len(running) < 2:
-            running.append(subprocess.Popen([sys.executable, "-P", "-c", code, pending.pop()],
-                                            stdout=subprocess.DEVNULL))
-        running.pop(0).wait()
+    code = ("import sys, arso_bench as a\n"
+            "for name in sys.argv[1:]:\n"
+            "    a.J_scale(a.get_problem(name))")
+    names = builtin("problems")
+    warming = [subprocess.Popen([sys.executable, "-P", "-c", code, *names[i::2]],
+                                stdout=subprocess.DEVNULL) for i in range(2)]
+    for process in warming:
+        process.wait()
 
 
 @pytest.fixture(scope="session")
