@@ -1,8 +1,8 @@
 """Run a session's surviving mutants again against the tests as they are now.
 
-    python mutation/recheck.py index        (after bash mutation/run.sh index)
-    python mutation/recheck.py index 28 60  (only the survivors on those lines)
-    python mutation/recheck.py index --timeouts  (the mutants that timed out, instead)
+    python mutation/recheck.py scoring        (after bash mutation/run.sh scoring)
+    python mutation/recheck.py scoring 28 60  (only the survivors on those lines)
+    python mutation/recheck.py scoring --timeouts  (the mutants that timed out, instead)
 
 Each survivor's diff (except those of operators the config now excludes) is applied in a scratch copy of the tracked files, the config's test
 command runs there, and the outcome is printed: killed (a test now fails), survived, or
@@ -57,7 +57,7 @@ for line in dump.splitlines():
         print(f"excluded {m['operator_name']} #{m['occurrence']} line {m['start_pos'][0]}")
         continue
     with tempfile.TemporaryDirectory() as scratch:
-        subprocess.run(["cp", "--parents", "-t", scratch, *files], cwd=repo, check=True)
+        subprocess.run(["cp", "-P", "--parents", "-t", scratch, *files], cwd=repo, check=True)
         applied = subprocess.run(["patch", "-s", "-p1", "--dry-run"], cwd=scratch,
                                  input=at_end(result["diff"]), text=True, capture_output=True)
         if applied.returncode != 0:  # the code there has changed since the session was made
@@ -67,7 +67,7 @@ for line in dump.splitlines():
                        text=True, check=True)
         try:
             run = subprocess.run(shlex.split(config["test-command"]), cwd=scratch,
-                                 env={**os.environ, "PYTHONPATH": scratch}, capture_output=True,
+                                 env={**os.environ, "PYTHONPATH": scratch, "PYTEST_ADDOPTS": "-m ''"}, capture_output=True,
                                  timeout=config["timeout"] * 3)
             verdict = "survived" if run.returncode == 0 else "killed"
         except subprocess.TimeoutExpired:

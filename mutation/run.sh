@@ -1,12 +1,12 @@
 #!/usr/bin/env bash
 # Mutation testing with cosmic-ray, one module at a time against its fast targeted tests.
 #   pip install -e ".[mutation]"
-#   bash mutation/run.sh index      (or any mutation/NAME.toml: operators, plan, stats,
+#   bash mutation/run.sh scoring      (or any mutation/NAME.toml: operators, plan, runtimes,
 #                                    arso, store, objective, steppers, simulation, compiled,
 #                                    reference, evaluate, realtime, symbolic, validate,
 #                                    trajectory, naive, kernel_source, digest, memo,
 #                                    lazy_jit, kernel_cache)
-#   bash mutation/run.sh index 2    (two mutants at a time, one loopback worker per core)
+#   bash mutation/run.sh scoring 2    (two mutants at a time, one loopback worker per core)
 # cosmic-ray rewrites the module in place, so the mutants are made in a scratch copy of the
 # tracked files (imported first through PYTHONPATH), never in the working tree; each worker
 # has a copy of its own. The session, mutation/NAME.sqlite, is kept: running the command
@@ -22,10 +22,12 @@ session=$repo/mutation/$name.sqlite
 scratch=$(mktemp -d)
 pids=()
 trap '[ ${#pids[@]} -eq 0 ] || kill "${pids[@]}" 2>/dev/null; rm -rf "$scratch"' EXIT
-copy() { mkdir -p "$1"; git -C "$repo" ls-files -co --exclude-standard -z | (cd "$repo" && xargs -0 cp --parents -t "$1"); }
+copy() { mkdir -p "$1"; git -C "$repo" ls-files -co --exclude-standard -z | (cd "$repo" && xargs -0 cp -P --parents -t "$1"); }
 copy "$scratch/main"
 cd "$scratch/main"
 export PYTHONPATH=$scratch/main
+# Every test a config names runs, slow ones too (the ini options leave them out by default).
+export PYTEST_ADDOPTS="-m ''"
 [ -f "$session" ] || { cosmic-ray init "mutation/$name.toml" "$session"
                        cr-filter-operators "$session" "mutation/$name.toml"; }
 config=mutation/$name.toml
