@@ -12,17 +12,54 @@ optimization and optimal control", Math. Prog. Comp. 11 (2019).
 """
 from __future__ import annotations
 
+import threading
+from contextlib import contextmanager
+
 import casadi as ca
 import numpy as np
 
 from ..problem import Problem
 from .simulation import grid
 
-try:
-    # numpy ufuncs on SX scalars dispatch to CasADi's own functions in this mode, silently.
-    ca.GlobalOptions.setNumpyMode(1)
-except AttributeError:
-    pass
+# Blocks inside numpy_mode, in every thread: the mode is CasADi's, one for the process.
+_lock = threading.Lock()
+_inside = 0
+_before = 0
+
+
+@contextmanager
+def numpy_mode():
+    """CasADi's numpy mode while the block runs, the mode found before once it ends.
+
+    In this mode numpy ufuncs on SX scalars (``np.sin(x[0])`` in an rhs) dispatch to
+    CasADi's own functions silently; outside it CasADi takes its legacy path with a
+    FutureWarning. The mode is global to the process, so it is set around the tracing of an
+    rhs only, and restored when the last block of any thread ends. An older CasADi, without
+    the mode, dispatches silently already.
+    """
+    global _inside, _before
+    options = ca.GlobalOptions
+    if not hasattr(options, "setNumpyMode"):
+        yield
+        return
+    with _lock:
+        if _inside == 0:
+            _before = options.getNumpyMode()
+            options.setNumpyMode(1)
+        _inside += 1
+    try:
+        yield
+    finally:
+        with _lock:
+            _inside -= 1
+            if _inside == 0:
+                options.setNumpyMode(_before)
+
+
+def rhs_expression(problem: Problem, x: ca.SX, u: ca.SX) -> ca.SX:
+    """xdot (n x 1): the problem's rhs traced on the n x 1 and r x 1 symbols x and u."""
+    with numpy_mode():
+        return ca.vertcat(*[ca.SX(v) for v in problem.rhs(ca.vertsplit(x), ca.vertsplit(u))])
 
 
 def J_expression(problem: Problem, lambdas: ca.SX) -> ca.SX:
@@ -31,13 +68,15 @@ def J_expression(problem: Problem, lambdas: ca.SX) -> ca.SX:
     N, T, M = lambdas.numel(), problem.T, problem.M
     lam = ca.vertsplit(lambdas)
     x = [ca.SX(v) for v in g.x0]
-    hist = [_rhs(problem, x, g.U[0])] * N  # derivatives before k = 0 equal xdot(0)
     sq = [ca.SX(0.0)] * problem.n
-    for k in range(M):
-        x = [x[i] + T * sum(lam[j] * hist[j][i] for j in range(N)) for i in range(problem.n)]
-        sq = [sq[i] + (x[i] - g.ref[k + 1, i]) ** 2 for i in range(problem.n)]
-        if k + 1 < M:
-            hist = [_rhs(problem, x, g.U[k + 1])] + hist[:-1]
+    with numpy_mode():
+        hist = [_rhs(problem, x, g.U[0])] * N  # derivatives before k = 0 equal xdot(0)
+        for k in range(M):
+            x = [x[i] + T * sum(lam[j] * hist[j][i] for j in range(N))
+                 for i in range(problem.n)]
+            sq = [sq[i] + (x[i] - g.ref[k + 1, i]) ** 2 for i in range(problem.n)]
+            if k + 1 < M:
+                hist = [_rhs(problem, x, g.U[k + 1])] + hist[:-1]
     return ca.sqrt(ca.vertcat(*sq) / M)
 
 

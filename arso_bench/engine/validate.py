@@ -172,12 +172,12 @@ def _batched(problem, X, U, F) -> tuple[bool, str]:
 def _symbolic(problem, X, U, F, t) -> tuple[bool, str, float, float]:
     import casadi as ca
 
-    from . import symbolic  # noqa: F401  (numpy mode: ufuncs on SX dispatch to CasADi)
+    from .symbolic import rhs_expression
 
     n, r = problem.n, problem.r
     x, u = ca.SX.sym("x", n), ca.SX.sym("u", r)
     try:
-        xdot = ca.vertcat(*[ca.SX(v) for v in problem.rhs(ca.vertsplit(x), ca.vertsplit(u))])
+        xdot = rhs_expression(problem, x, u)
     except Exception as exc:
         return False, (f"rhs cannot be traced on CasADi symbols ({type(exc).__name__}: "
                        f"{_first_line(exc)}), so exact gradients and the linearisation are "

@@ -21,10 +21,10 @@ def generate_rhs(problem: Problem, out: Path) -> dict[str, int]:
     """
     import casadi as ca
 
-    from ..engine import symbolic  # noqa: F401  (numpy mode: ufuncs on SX dispatch to CasADi)
+    from ..engine.symbolic import rhs_expression
 
     x, u = ca.SX.sym("x", problem.n), ca.SX.sym("u", problem.r)
-    xdot = ca.vertcat(*[ca.SX(v) for v in problem.rhs(ca.vertsplit(x), ca.vertsplit(u))])
+    xdot = rhs_expression(problem, x, u)
     f = ca.Function("arso_rhs", [x, u], [xdot], ["x", "u"], ["xdot"])
     cg = ca.CodeGenerator("arso_rhs.c", {"with_header": True, "casadi_real": "double",
                                          "casadi_int": "long long int"})

@@ -33,14 +33,14 @@ def jacobians(problem: Problem) -> np.ndarray:
     """A_k = d rhs/dx at the reference samples, shape (M, n, n) (read-only, cached)."""
     import casadi as ca
 
-    from ..engine import symbolic  # noqa: F401  (sets CasADi's numpy mode, so rhs runs on SX)
+    from ..engine.symbolic import rhs_expression
 
     cache = problem._cache
     if "jacobians" not in cache:
         require_symbolic(problem, "the linearisation (stability, the stability screen)")
         g, n, M = grid(problem), problem.n, problem.M
         x, u = ca.SX.sym("x", n), ca.SX.sym("u", problem.r)
-        xdot = ca.vertcat(*[ca.SX(v) for v in problem.rhs(ca.vertsplit(x), ca.vertsplit(u))])
+        xdot = rhs_expression(problem, x, u)
         A = ca.Function("A", [x, u], [ca.jacobian(xdot, x)]).map(M)
         # map stacks the M results side by side: column block k is A_k.
         out = np.asarray(A(g.ref[:-1].T, g.U.T), dtype=float).reshape(n, M, n)
