@@ -27,10 +27,10 @@ Plugins by name
     get_problem, list_problems, get_optimizer, list_optimizers, get_suite, list_suites
 
 Layers, lowest first (each imports only from those below it; ``pyproject.toml``'s
-import-linter contracts enforce it): the model (``problem``, ``operators``, ``family``,
-``inputs``, ``suites``, ``plugins``, ``version``) -> ``engine`` -> ``scoring`` -> ``linear``
--> ``objective`` -> ``optimizer`` -> ``registry`` -> ``api`` -> ``analysis`` | ``harness``
--> ``report`` | ``export`` -> ``cli``.
+import-linter contracts enforce it): the model (``problem_cache``, ``problem``,
+``operators``, ``family``, ``inputs``, ``suites``, ``plugins``, ``version``) -> ``engine``
+-> ``scoring`` -> ``linear`` -> ``objective`` -> ``optimizer`` -> ``registry`` -> ``api``
+-> ``analysis`` | ``harness`` -> ``report`` | ``export`` -> ``cli``.
 """
 from .api import optimize, performance_index, reference, simulate
 from .family import Family, get_family

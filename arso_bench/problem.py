@@ -23,6 +23,8 @@ from typing import Callable
 
 import numpy as np
 
+from .problem_cache import ProblemCache
+
 
 class ProblemError(ValueError):
     """A problem definition is inconsistent; the message names the field."""
@@ -130,7 +132,8 @@ class Problem:
     citation: str = ""
     variant: str = "default"
     published: tuple[Published, ...] = ()
-    _cache: dict = field(default_factory=dict, init=False, repr=False, compare=False)
+    _cache: ProblemCache = field(default_factory=ProblemCache, init=False, repr=False,
+                                 compare=False)
 
     def __post_init__(self):
         set_ = object.__setattr__

@@ -23,10 +23,10 @@ _TINY = 1e-300
 def J_scale(problem: Problem) -> np.ndarray:
     """J of forward difference, the score's unit per state (cached on the problem)."""
     cache = problem._cache
-    if "J_scale" not in cache:
+    if cache.J_scale is None:
         J = performance_index(problem, np.array([1.0]))
-        cache["J_scale"] = np.where(np.isfinite(J) & (J > 0), J, 1.0)
-    return cache["J_scale"]
+        cache.J_scale = np.where(np.isfinite(J) & (J > 0), J, 1.0)
+    return cache.J_scale
 
 
 @lazy_jit.njit(nogil=True)

@@ -61,7 +61,7 @@ def test_math_sin_is_caught_by_its_values_not_missed_as_a_zero_jacobian(outside)
 
 def test_a_wrong_jacobian_entry_is_flagged_and_the_right_one_passes():
     p = get_problem("oscillator")
-    g = p._cache["grid"]
+    g = p._cache.grid
     X, U = g.ref[[3, 30]], g.U[[3, 30]]
     F = np.array([V._call(p.rhs, x, u) for x, u in zip(X, U)])
     A = np.array([[[0.0, 1.0], [-1.0, -1.0]]] * 2)  # omega = 1, 2 zeta omega = 1
@@ -168,7 +168,7 @@ def test_a_jacobian_error_in_a_small_row_beside_a_large_one_is_flagged():
 def test_the_symbolic_path_passes_a_jacobian_error_up_to_one_and_refuses_above(monkeypatch):
     p = get_problem("oscillator")
     for e, symbolic in ((1.0, True), (1.5, False)):
-        p._cache.pop("validation", None)
+        p._cache.validation = None
         monkeypatch.setattr(V, "_jacobian_error",
                             lambda problem, X, U, F, A, e=e: np.full(A.shape, e))
         v = V.validate(p)
@@ -248,7 +248,7 @@ def test_the_check_points_are_the_reference_samples_it_names():
     X, U, F, t = V._points(p)
     k = np.unique(np.linspace(0, p.M - 1, V.POINTS).round().astype(int))
     assert t == tuple(k * p.T) and len(t) == V.POINTS and t[0] == 0.0
-    np.testing.assert_array_equal(X, p._cache["grid"].ref[k])
+    np.testing.assert_array_equal(X, p._cache.grid.ref[k])
     with pytest.raises(AttributeError):  # a validation is read-only
         V.validate(p).symbolic = False
 

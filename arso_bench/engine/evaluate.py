@@ -17,10 +17,10 @@ def at_period(problem: Problem, T: float | None) -> Problem:
     """``problem`` sampled at T (the same object when T is None or equal), cached."""
     if T is None or T == problem.T:
         return problem
-    key = ("at_period", float(T))
-    if key not in problem._cache:
-        problem._cache[key] = problem.with_T(T)
-    return problem._cache[key]
+    T, periods = float(T), problem._cache.at_period
+    if T not in periods:
+        periods[T] = problem.with_T(T)
+    return periods[T]
 
 
 def operator_J(problem: Problem, operator: Operator, T: float | None = None) -> np.ndarray:

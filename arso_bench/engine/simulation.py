@@ -35,9 +35,9 @@ class Grid:
 def grid(problem: Problem) -> Grid:
     """The problem's grid data, cached on the problem."""
     cache = problem._cache
-    if "grid" not in cache:
-        cache["grid"] = _build_grid(problem)
-    return cache["grid"]
+    if cache.grid is None:
+        cache.grid = _build_grid(problem)
+    return cache.grid
 
 
 def _build_grid(problem: Problem) -> Grid:

@@ -86,11 +86,11 @@ def _rhs(problem, x, u):
 
 def J_function(problem: Problem, N: int) -> ca.Function:
     """``f(lambdas) -> J`` as a CasADi Function (cached per problem and N)."""
-    key = ("J_function", N)
-    if key not in problem._cache:
+    functions = problem._cache.J_functions
+    if N not in functions:
         lam = ca.SX.sym("lambda", N)
-        problem._cache[key] = ca.Function("J", [lam], [J_expression(problem, lam)])
-    return problem._cache[key]
+        functions[N] = ca.Function("J", [lam], [J_expression(problem, lam)])
+    return functions[N]
 
 
 def _score_expression(problem: Problem, N: int, J_scale: np.ndarray) -> tuple[ca.SX, ca.SX]:
@@ -98,12 +98,12 @@ def _score_expression(problem: Problem, N: int, J_scale: np.ndarray) -> tuple[ca
 
     score = mean_i log10(J_i / J_scale_i); see :func:`arso_bench.scoring.score`.
     """
-    key = ("score_expression", N, tuple(J_scale))
-    if key not in problem._cache:
+    key, expressions = (N, tuple(J_scale)), problem._cache.score_expressions
+    if key not in expressions:
         lam = ca.SX.sym("lambda", N)
         J = J_expression(problem, lam)
-        problem._cache[key] = lam, ca.sum1(ca.log10(J / ca.DM(J_scale))) / problem.n
-    return problem._cache[key]
+        expressions[key] = lam, ca.sum1(ca.log10(J / ca.DM(J_scale))) / problem.n
+    return expressions[key]
 
 
 def score_gradient(problem: Problem, N: int, J_scale: np.ndarray) -> ca.Function:
@@ -112,18 +112,18 @@ def score_gradient(problem: Problem, N: int, J_scale: np.ndarray) -> ca.Function
     A gradient call does not pay for the Hessian, which costs a multiple of it that grows
     with N (``bench`` prints both in values).
     """
-    key = ("score_gradient", N, tuple(J_scale))
-    if key not in problem._cache:
+    key, functions = (N, tuple(J_scale)), problem._cache.score_gradients
+    if key not in functions:
         lam, s = _score_expression(problem, N, J_scale)
-        problem._cache[key] = ca.Function("score_gradient", [lam], [s, ca.gradient(s, lam)])
-    return problem._cache[key]
+        functions[key] = ca.Function("score_gradient", [lam], [s, ca.gradient(s, lam)])
+    return functions[key]
 
 
 def score_hessian(problem: Problem, N: int, J_scale: np.ndarray) -> ca.Function:
     """``f(lambdas) -> (score, gradient, Hessian)`` from one call (cached)."""
-    key = ("score_hessian", N, tuple(J_scale))
-    if key not in problem._cache:
+    key, functions = (N, tuple(J_scale)), problem._cache.score_hessians
+    if key not in functions:
         lam, s = _score_expression(problem, N, J_scale)
         H, grad = ca.hessian(s, lam)
-        problem._cache[key] = ca.Function("score_hessian", [lam], [s, grad, H])
-    return problem._cache[key]
+        functions[key] = ca.Function("score_hessian", [lam], [s, grad, H])
+    return functions[key]

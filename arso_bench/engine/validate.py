@@ -80,20 +80,20 @@ class Validation:
 def validate(problem: Problem) -> Validation:
     """Check the rhs's batched and symbolic paths against the Python one (cached)."""
     cache = problem._cache
-    if "validation" not in cache:
-        cache["validation"] = _validate(problem)
-    return cache["validation"]
+    if cache.validation is None:
+        cache.validation = _validate(problem)
+    return cache.validation
 
 
 def check_compiled(problem: Problem) -> float:
     """The compiled rhs's largest relative difference from the Python one at the check's
     points (cached); a ProblemError above VALUE_RTOL."""
     cache = problem._cache
-    if "compiled_check" not in cache:
+    if cache.compiled_error is None:
         X, U, F, t = _points(problem)
         with np.errstate(all="ignore"):
-            cache["compiled_check"] = _compiled_error(problem, X, U, F, t)
-    return cache["compiled_check"]
+            cache.compiled_error = _compiled_error(problem, X, U, F, t)
+    return cache.compiled_error
 
 
 def require_symbolic(problem: Problem, what: str) -> None:

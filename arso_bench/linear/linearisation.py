@@ -36,7 +36,7 @@ def jacobians(problem: Problem) -> np.ndarray:
     from ..engine.symbolic import rhs_expression
 
     cache = problem._cache
-    if "jacobians" not in cache:
+    if cache.jacobians is None:
         require_symbolic(problem, "the linearisation (stability, the stability screen)")
         g, n, M = grid(problem), problem.n, problem.M
         x, u = ca.SX.sym("x", n), ca.SX.sym("u", problem.r)
@@ -44,18 +44,18 @@ def jacobians(problem: Problem) -> np.ndarray:
         A = ca.Function("A", [x, u], [ca.jacobian(xdot, x)]).map(M)
         # map stacks the M results side by side: column block k is A_k.
         out = np.asarray(A(g.ref[:-1].T, g.U.T), dtype=float).reshape(n, M, n)
-        cache["jacobians"] = np.ascontiguousarray(out.transpose(1, 0, 2))
-        cache["jacobians"].flags.writeable = False
-    return cache["jacobians"]
+        cache.jacobians = np.ascontiguousarray(out.transpose(1, 0, 2))
+        cache.jacobians.flags.writeable = False
+    return cache.jacobians
 
 
 def eigenvalues(problem: Problem) -> np.ndarray:
     """Eigenvalues mu of A_k along the run, shape (M, n), complex, 1/s (cached)."""
     cache = problem._cache
-    if "jacobian_eigenvalues" not in cache:
-        cache["jacobian_eigenvalues"] = np.linalg.eigvals(jacobians(problem))
-        cache["jacobian_eigenvalues"].flags.writeable = False
-    return cache["jacobian_eigenvalues"]
+    if cache.eigenvalues is None:
+        cache.eigenvalues = np.linalg.eigvals(jacobians(problem))
+        cache.eigenvalues.flags.writeable = False
+    return cache.eigenvalues
 
 
 def transition_matrix(A: np.ndarray, lambdas, T: float) -> np.ndarray:

@@ -127,6 +127,7 @@ class StabilityScreen:
 
 def stability_screen(problem: Problem) -> StabilityScreen:
     """The problem's screen, built once and cached on the problem."""
-    if "stability_screen" not in problem._cache:
-        problem._cache["stability_screen"] = StabilityScreen(problem)
-    return problem._cache["stability_screen"]
+    cache = problem._cache
+    if cache.stability_screen is None:
+        cache.stability_screen = StabilityScreen(problem)
+    return cache.stability_screen
