@@ -5,20 +5,41 @@ caller's to keep.
 Global state is checked in a fresh process, where nothing else has set it first.
 """
 import os
+import shutil
 import subprocess
 import sys
 
 import numpy as np
+import pytest
+from matplotlib.figure import Figure
 
-from arso_bench import Problem, State
+from arso_bench import Problem, State, adams_bashforth, get_problem
+from arso_bench.analysis.dynamic_errors import lambda_method, method
+from arso_bench.analysis.dynamic_errors_plot import plot_dynamic_errors
+from arso_bench.analysis.final_points import final_points
+from arso_bench.analysis.pareto import pareto_set
+from arso_bench.analysis.pareto_figures import lambda_figure, pairs_figure, parallel_figure
+from arso_bench.analysis.stability_plot import plot_stability
+from arso_bench.analysis.trajectory_plot import plot_trajectory
+from arso_bench.analysis.work_precision import Point
+from arso_bench.analysis.work_precision_plot import plot_work_precision, plot_work_precision_states
+from arso_bench.engine import trajectory
 from arso_bench.engine.evaluate import at_period
 from arso_bench.engine.simulation import grid
 from arso_bench.engine.symbolic import J_function, score_gradient
 from arso_bench.engine.validate import validate
+from arso_bench.harness.store import Store
 from arso_bench.linear.linearisation import eigenvalues
 from arso_bench.linear.screen import stability_screen
+from arso_bench.linear.stability import run_stability
 from arso_bench.problem_cache import ProblemCache
+from arso_bench.report import figures, suite_figures
+from arso_bench.report.build import build
+from arso_bench.report.runtimes import as_arrays
 from arso_bench.scoring import J_scale
+from test_harness import local_store
+
+__all__ = ["local_store"]  # the session fixture, shared with test_harness
 
 # Every module of the installed package, as a notebook might import them (not __main__,
 # which runs the command line).
@@ -40,10 +61,10 @@ def pendulum() -> Problem:
 
 def run_python(script: str, **env) -> str:
     """stdout of ``script`` in a fresh interpreter (-P: the installed package, not the
-    checkout)."""
-    done = subprocess.run([sys.executable, "-P", "-c", script],
-                          env={**os.environ, **env}, capture_output=True, text=True,
-                          timeout=300)
+    checkout), with ``env`` over this one's (None: unset)."""
+    env = {k: v for k, v in {**os.environ, **env}.items() if v is not None}
+    done = subprocess.run([sys.executable, "-P", "-c", script], env=env, capture_output=True,
+                          text=True, timeout=300)
     assert done.returncode == 0, done.stderr
     return done.stdout
 
@@ -83,3 +104,78 @@ def test_what_a_problem_computes_once_is_kept_in_named_fields():
     assert key in cache.score_expressions and not cache.score_hessians
     assert eigenvalues(p) is cache.eigenvalues and cache.jacobians.shape == (p.M, 2, 2)
     assert stability_screen(p) is cache.stability_screen is stability_screen(p)
+
+
+def test_importing_the_package_keeps_the_backend_the_user_chose():
+    out = run_python(IMPORT_ALL + """
+import matplotlib
+print(matplotlib.get_backend())
+""", MPLBACKEND="svg")
+    assert out.split() == ["svg"]
+
+
+# --- figures ------------------------------------------------------------------------------
+
+def drawn_on(draw, target: str, panels=1):
+    """Call ``draw(**{target: ...})`` with a Figure of the caller's (its Axes for "ax"), with
+    a SubFigure of one (for "fig") and without; each returns the Figure it drew on, and
+    pyplot never holds one."""
+    import matplotlib.pyplot as plt
+
+    mine = Figure()
+    given = mine.subplots() if target == "ax" else mine
+    assert draw(**{target: given}) is mine
+    assert len(mine.axes) >= panels
+    if target == "fig":
+        outer = Figure()
+        assert draw(fig=outer.subfigures(1, 2)[1]) is outer and len(outer.axes) >= panels
+    new = draw()
+    assert isinstance(new, Figure) and new is not mine and len(new.axes) >= panels
+    assert plt.get_fignums() == []
+    return new
+
+
+def test_analysis_figures_draw_where_asked_and_return_the_figure(local_store, tmp_path):
+    oscillator = get_problem("oscillator")
+    methods = [method("ab2"), lambda_method((1.4, -0.4))]
+    drawn_on(lambda **kw: plot_dynamic_errors(methods, -0.2, **kw), "fig", 3)
+    run = run_stability(oscillator, adams_bashforth(2))
+    drawn_on(lambda **kw: plot_stability(run, "oscillator, AB2", **kw), "fig", 2)
+    tr = trajectory.run(oscillator, adams_bashforth(2))
+    drawn_on(lambda **kw: plot_trajectory(tr, "AB2", **kw), "fig", oscillator.n)
+    points = [Point("ab2", T, 2 / T, -0.5 * i, (1e-3 * i, 2e-3 * i)) for i, T in
+              enumerate((0.25, 0.5), 1)] + [Point("fd", 0.5, 2.0, np.inf, (np.inf, np.inf))]
+    drawn_on(lambda **kw: plot_work_precision(points, "work", **kw), "ax")
+    drawn_on(lambda **kw: plot_work_precision_states(points, "work", oscillator.states, **kw),
+             "fig", oscillator.n)
+    pset = pareto_set(oscillator, grid=40, survey=61, weights=8)
+    runs = final_points(Store(local_store).records, oscillator, 2)
+    drawn_on(lambda **kw: lambda_figure(pset, oscillator, runs, **kw), "fig", 2)
+    drawn_on(lambda **kw: pairs_figure(pset, oscillator, runs, count=1, **kw), "fig")
+    drawn_on(lambda **kw: parallel_figure(pset, oscillator, runs, **kw), "ax")
+    # A path writes the figure too.
+    plot_stability(run, "oscillator, AB2", tmp_path / "s.png")
+    assert (tmp_path / "s.png").stat().st_size > 10_000
+
+
+def test_report_figures_draw_where_asked_and_a_build_leaves_none_open(local_store, tmp_path):
+    import matplotlib.pyplot as plt
+
+    store = Store(local_store)
+    records = store.records
+    traces = {k: as_arrays(t) for k, t in store.traces.items()}
+    facts = store.read_json("problems.json")["oscillator"]
+    for draw in (figures.convergence, figures.scaling, figures.ecdf):
+        drawn_on(lambda **kw: draw(records, traces, "t", **kw), "fig")
+    drawn_on(lambda **kw: figures.fig4(records, facts, "t", **kw), "ax")
+    drawn_on(lambda **kw: figures.landscape(records, facts, "t", **kw), "fig")
+    drawn_on(lambda **kw: suite_figures.profiles(records, traces, "data", "evaluations", "t",
+                                                 **kw), "fig")
+    drawn_on(lambda **kw: suite_figures.critical_difference(
+        ["a", "b", "c"], np.array([1.2, 2.0, 2.8]), 1.0, 5, "t", **kw), "ax")
+    copy = tmp_path / "store"
+    shutil.copytree(local_store, copy)
+    shutil.rmtree(copy / "figures")
+    paths = build(copy)["paths"]
+    assert len([p for p in paths if p.suffix == ".png"]) == 13
+    assert plt.get_fignums() == []

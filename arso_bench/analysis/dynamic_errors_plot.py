@@ -8,22 +8,36 @@ from __future__ import annotations
 
 import numpy as np
 
+from . import canvas
 from .dynamic_errors import frequency_damping, root_error, transfer_ratio
 
 X = np.geomspace(1e-2, 1.0, 60)
 
 
-def figure(methods, muT: float, path) -> None:
-    """Write the three panels for ``methods`` (RealTimeMethod) to ``path`` (PNG)."""
-    import matplotlib
+def plot_dynamic_errors(methods, muT: float, path=None, *, fig=None):
+    """The three panels for ``methods`` (RealTimeMethod).
 
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    Parameters
+    ----------
+    methods : sequence of RealTimeMethod
+    muT : float
+        mu T of the test equation x' = mu x + u whose transfer function is compared.
+    path : str or path-like, optional
+        Also write the figure there (PNG).
+    fig : matplotlib Figure or SubFigure, optional
+        Draw the three panels into it; by default into a new Figure.
 
-    fig, axes = plt.subplots(1, 3, figsize=(15, 4.6))
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    from matplotlib import colormaps
+
+    fig = canvas.figure(fig, figsize=(15, 4.6), layout="tight")
+    axes = fig.subplots(1, 3)
     with np.errstate(all="ignore"):
         for i, m in enumerate(methods):
-            color = plt.cm.tab20(i % 20)  # more methods than the default cycle's ten
+            color = colormaps["tab20"](i % 20)  # more methods than the default cycle's ten
             axes[0].loglog(X, np.abs(root_error(m, -X)), label=m.name, color=color)
             axes[0].loglog(X, np.abs(frequency_damping(m, X)[0]), ls=":", color=color)
             ratio = transfer_ratio(m, muT, X)
@@ -37,6 +51,4 @@ def figure(methods, muT: float, path) -> None:
     for ax in axes:
         ax.grid(True, which="both", alpha=0.3)
     axes[0].legend(fontsize=8)
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    return canvas.finish(fig, path)

@@ -1,7 +1,7 @@
 """Figures of the N = 2 Pareto set: in lambda space, in pairs of objectives, over all objectives.
 
-Each function draws one PNG and returns its path. Figures are built on matplotlib's Figure
-directly, rendered by Agg, so no pyplot state or backend choice leaks into the caller.
+Each function draws one figure, into the caller's ``fig`` or ``ax`` or a new Figure
+(:mod:`.canvas`), returns it and, given a path, writes it there (PNG).
 Objectives are f_i = log10(J_i / J_fd_i) in decades; points are coloured by the shared score
 mean_i f_i.
 The optimizers' final points, when given, are drawn over the set, one marker and colour per
@@ -9,12 +9,11 @@ optimizer; stale runs (recorded with another version of the problem) are left ou
 """
 from __future__ import annotations
 
-from pathlib import Path
-
 import numpy as np
 
 from ..engine.simulation import performance_index
 from ..problem import Problem
+from . import canvas
 from .final_points import FinalPoints
 from .normalised_objectives import normalised
 from .pareto import ADAMS_BASHFORTH_2, FORWARD_DIFFERENCE, ParetoSet
@@ -26,11 +25,27 @@ LAMBDA_LABELS = (r"$\lambda_0$, weight of $\dot x(k)$ [-]",
                  r"$\lambda_1$, weight of $\dot x(k-1)$ [-]")
 
 
-def lambda_figure(pset: ParetoSet, problem: Problem, path, runs: list[FinalPoints] = ()) -> Path:
-    """The set over (lambda_0, lambda_1): the dense grid's box, and a zoom on the set."""
-    from matplotlib.figure import Figure
+def lambda_figure(pset: ParetoSet, problem: Problem, runs: list[FinalPoints] = (), path=None,
+                  *, fig=None):
+    """The set over (lambda_0, lambda_1): the dense grid's box, and a zoom on the set.
 
-    fig = Figure(figsize=(13, 6), layout="constrained")
+    Parameters
+    ----------
+    pset : ParetoSet
+    problem : Problem
+    runs : list of FinalPoints, optional
+        Optimizers' final points to draw over the set.
+    path : str or path-like, optional
+        Also write the figure there (PNG).
+    fig : matplotlib Figure or SubFigure, optional
+        Draw the two panels, colour bar, legends and title into it; by default into a new
+        Figure.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    fig = canvas.figure(fig, figsize=(13, 6), layout="constrained")
     axes = fig.subplots(1, 2)
     score = pset.f.mean(axis=1)
     zoom = _zoom(pset)
@@ -57,17 +72,18 @@ def lambda_figure(pset: ParetoSet, problem: Problem, path, runs: list[FinalPoint
     _runs_legend(fig, runs)
     fig.colorbar(sc, ax=axes, label=SCORE_LABEL, shrink=0.8)
     fig.suptitle(f"{problem.name} ({problem.variant}): non-dominated J over N = 2 operators")
-    return _save(fig, path)
+    return canvas.finish(fig, path)
 
 
-def pairs_figure(pset: ParetoSet, problem: Problem, path, runs: list[FinalPoints] = (),
-                 count: int = 3) -> Path:
-    """Up to ``count`` pairs of objectives, the most conflicting on the set first."""
-    from matplotlib.figure import Figure
+def pairs_figure(pset: ParetoSet, problem: Problem, runs: list[FinalPoints] = (),
+                 count: int = 3, path=None, *, fig=None):
+    """Up to ``count`` pairs of objectives, the most conflicting on the set first.
 
+    Parameters as :func:`lambda_figure`'s; ``fig`` receives one panel per pair.
+    """
     f = pset.f
     pairs = conflicting_pairs(f, count)
-    fig = Figure(figsize=(max(5.2 * len(pairs), 8.0), 5), layout="constrained")
+    fig = canvas.figure(fig, figsize=(max(5.2 * len(pairs), 8.0), 5), layout="constrained")
     axes = fig.subplots(1, len(pairs), squeeze=False)
     score = f.mean(axis=1)
     ab2 = normalised(performance_index(problem, ADAMS_BASHFORTH_2), pset.J_fd)
@@ -87,22 +103,25 @@ def pairs_figure(pset: ParetoSet, problem: Problem, path, runs: list[FinalPoints
     fig.colorbar(sc, ax=axes, label=SCORE_LABEL, shrink=0.8)
     fig.suptitle(f"{problem.name} ({problem.variant}), N = 2: pairs of objectives\n"
                  "0 = forward difference, negative = better")
-    return _save(fig, path)
+    return canvas.finish(fig, path)
 
 
-def parallel_figure(pset: ParetoSet, problem: Problem, path,
-                    runs: list[FinalPoints] = ()) -> Path:
-    """Every objective on one axis: one line per point of the set."""
+def parallel_figure(pset: ParetoSet, problem: Problem, runs: list[FinalPoints] = (),
+                    path=None, *, ax=None):
+    """Every objective on one axis: one line per point of the set.
+
+    Parameters as :func:`lambda_figure`'s, but ``ax``: a matplotlib Axes to draw into (the
+    colour bar beside it, the optimizers' legend and the title on its figure).
+    """
     from matplotlib import colormaps
     from matplotlib.cm import ScalarMappable
     from matplotlib.colors import Normalize
-    from matplotlib.figure import Figure
 
     f = pset.f
     n = f.shape[1]
     score = f.mean(axis=1)
-    fig = Figure(figsize=(max(7, 1.1 * n + 3), 5.5), layout="constrained")
-    ax = fig.subplots()
+    ax = canvas.axes(ax, figsize=(max(7, 1.1 * n + 3), 5.5), layout="constrained")
+    fig = ax.figure
     cmap = colormaps["viridis"]
     norm = Normalize(score.min(), score.max())
     x = np.arange(n)
@@ -123,7 +142,7 @@ def parallel_figure(pset: ParetoSet, problem: Problem, path,
     _runs_legend(fig, runs)
     fig.colorbar(ScalarMappable(norm=norm, cmap=cmap), ax=ax, label=SCORE_LABEL)
     fig.suptitle(f"{problem.name} ({problem.variant}), N = 2: the set over all objectives")
-    return _save(fig, path)
+    return canvas.finish(fig, path)
 
 
 def conflicting_pairs(f: np.ndarray, count: int) -> list[tuple[int, int]]:
@@ -191,7 +210,8 @@ def _runs_legend(fig, runs):
         return
     handles = [Line2D([], [], ls="none", ms=8, mec="k", mew=0.6, **_style(k))
                for k in range(len(runs))]
-    columns = max(1, min(len(runs), int(fig.get_figwidth() / 1.7)))
+    width = fig.bbox.width / fig.dpi  # inches, of a Figure or a SubFigure
+    columns = max(1, min(len(runs), int(width / 1.7)))
     fig.legend(handles, [r.optimizer for r in runs], loc="outside lower center", fontsize=9,
                ncol=columns, title="final points of the runs, N = 2")
 
@@ -199,9 +219,3 @@ def _runs_legend(fig, runs):
 def _objective_label(problem: Problem, i: int) -> str:
     s = problem.states[i]
     return rf"$\log_{{10}}(J_{{{i + 1}}}/J_{{{i + 1},\mathrm{{fd}}}})$, {s.name} [decades]"
-
-
-def _save(fig, path) -> Path:
-    path = Path(path)
-    fig.savefig(path, dpi=110)
-    return path

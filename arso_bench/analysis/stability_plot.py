@@ -7,14 +7,11 @@ Two panels (our layout): the whole region, and a zoom on the origin where the sl
 """
 from __future__ import annotations
 
-import matplotlib
+import numpy as np
+from matplotlib.ticker import MaxNLocator
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-from matplotlib.ticker import MaxNLocator  # noqa: E402
-
-from ..linear.stability import RunStability, boundary_locus, root_modulus  # noqa: E402
+from ..linear.stability import RunStability, boundary_locus, root_modulus
+from . import canvas
 
 
 def _extent(lambdas, q: np.ndarray) -> tuple[float, float, float, float]:
@@ -62,19 +59,28 @@ def _panel(ax, run: RunStability, box, title: str, n_grid: int):
     return sc
 
 
-def plot_stability(run: RunStability, path, title: str) -> None:
-    """Write the two-panel stability figure of ``run`` to ``path`` (PNG).
+def plot_stability(run: RunStability, title: str, path=None, *, fig=None):
+    """The two-panel stability figure of ``run``.
 
     Parameters
     ----------
     run : RunStability
-    path : str or path-like
     title : str
         First line of the figure title (problem, operator); the verdict is added.
+    path : str or path-like, optional
+        Also write the figure there (PNG).
+    fig : matplotlib Figure or SubFigure, optional
+        Draw the two panels, their colour bar and the title into it; by default into a new
+        Figure.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
     """
     box = _extent(run.lambdas, run.q)
     r = _zoom(run.q)
-    fig, axes = plt.subplots(1, 2, figsize=(12.0, 5.4), constrained_layout=True)
+    fig = canvas.figure(fig, figsize=(12.0, 5.4), layout="constrained")
+    axes = fig.subplots(1, 2)
     _panel(axes[0], run, box, "stability region (shaded: every root |z| <= 1)", 420)
     sc = _panel(axes[1], run, (-r, r, -r, r), "zoom on the origin, the slow modes\n"
                 "(Re > 0: growing in the physics, judged against |exp(mu T)|)", 420)
@@ -85,5 +91,4 @@ def plot_stability(run: RunStability, path, title: str) -> None:
                  "dots: eigenvalues of d rhs/dx along the reference, times T; "
                  "dashed: boundary locus", fontsize=11)
     fig.colorbar(sc, ax=axes[1], label="t [s]", shrink=0.9)
-    fig.savefig(path, dpi=130)
-    plt.close(fig)
+    return canvas.finish(fig, path, dpi=130)

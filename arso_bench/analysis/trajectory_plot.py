@@ -4,18 +4,35 @@ from __future__ import annotations
 
 import numpy as np
 
+from . import canvas
 
-def plot_trajectory(tr, path, label: str) -> None:
-    """Write the figure of Trajectory ``tr`` to ``path`` (PNG)."""
+
+def plot_trajectory(tr, label: str, path=None, *, fig=None):
+    """The figure of Trajectory ``tr``: one panel per state.
+
+    Parameters
+    ----------
+    tr : Trajectory
+    label : str
+        The operator's name in the legend and the title.
+    path : str or path-like, optional
+        Also write the figure there (PNG).
+    fig : matplotlib Figure or SubFigure, optional
+        Draw the n panels, the legend and the title into it; by default into a new Figure.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    from matplotlib.layout_engine import TightLayoutEngine
+
     handles = ([], [])
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
     p = tr.problem
     n = p.n
-    fig, axes = plt.subplots(n, 1, figsize=(8.0, 1.2 + 1.5 * n), sharex=True, squeeze=False)
+    # The bottom twentieth is the legend's.
+    fig = canvas.figure(fig, figsize=(8.0, 1.2 + 1.5 * n),
+                        layout=TightLayoutEngine(rect=(0, 0.05, 1, 0.97)))
+    axes = fig.subplots(n, 1, sharex=True, squeeze=False)
     aborted = tr.aborted_at
     for i, (ax, s) in enumerate(zip(axes[:, 0], p.states)):
         ax.plot(tr.t, tr.ref[:, i], color="black", lw=1.0, label="RK4 reference")
@@ -42,6 +59,4 @@ def plot_trajectory(tr, path, label: str) -> None:
     if aborted is not None:
         title += f", aborted at t = {aborted:g} s"
     fig.suptitle(title)
-    fig.tight_layout(rect=(0, 0.05, 1, 0.97))
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    return canvas.finish(fig, path)

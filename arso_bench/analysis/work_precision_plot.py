@@ -9,16 +9,13 @@ names, so that they are shown without an invented error value.
 """
 from __future__ import annotations
 
-import matplotlib
+import numpy as np
+from matplotlib.lines import Line2D
+from matplotlib.ticker import FixedLocator, FuncFormatter, NullLocator
+from matplotlib.transforms import blended_transform_factory
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-from matplotlib.lines import Line2D  # noqa: E402
-from matplotlib.ticker import FixedLocator, FuncFormatter, NullLocator  # noqa: E402
-from matplotlib.transforms import blended_transform_factory  # noqa: E402
-
-from .work_precision import Point  # noqa: E402
+from . import canvas
+from .work_precision import Point
 
 _N_COLOURS = ["#1b9e77", "#d95f02", "#7570b3", "#e7298a", "#66a61e", "#e6ab02"]
 # The RK4s and the real-time classics by name: (colour, line style, marker, label).
@@ -105,26 +102,59 @@ def _legend_handles(points: list[Point]) -> list[Line2D]:
     return handles
 
 
-def plot_work_precision(points: list[Point], path, title: str) -> None:
-    """Score (as 10^score, the geometric mean of J_i / J_fd_i) against cost, to ``path``."""
-    fig, ax = plt.subplots(figsize=(9.5, 6.0), constrained_layout=True)
+def plot_work_precision(points: list[Point], title: str, path=None, *, ax=None):
+    """Score (as 10^score, the geometric mean of J_i / J_fd_i) against cost.
+
+    Parameters
+    ----------
+    points : list of Point
+    title : str
+        The figure's title.
+    path : str or path-like, optional
+        Also write the figure there (PNG).
+    ax : matplotlib Axes, optional
+        Draw into it (the legend to its right, the title over its figure); by default into
+        a new Figure.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    ax = canvas.axes(ax, figsize=(9.5, 6.0), layout="constrained")
     _axes(ax, "error: geometric mean over states of J_i / J_i(fd at the problem's T)")
     _series(ax, points, lambda p: 10.0 ** p.score if np.isfinite(p.score) else np.inf)
     _cost_ticks(ax, points)
     ax.legend(handles=_legend_handles(points), loc="upper left", bbox_to_anchor=(1.01, 1.0),
               fontsize=9, frameon=False)
-    fig.suptitle(title, fontsize=11)
-    fig.savefig(path, dpi=130)
-    plt.close(fig)
+    ax.figure.suptitle(title, fontsize=11)
+    return canvas.finish(ax.figure, path, dpi=130)
 
 
-def plot_work_precision_states(points: list[Point], path, title: str, states) -> None:
-    """Each J_i against cost, one panel per state, to ``path``."""
+def plot_work_precision_states(points: list[Point], title: str, states, path=None, *,
+                               fig=None):
+    """Each J_i against cost, one panel per state.
+
+    Parameters
+    ----------
+    points : list of Point
+    title : str
+        The figure's title.
+    states : sequence of State
+        The problem's states, one panel each.
+    path : str or path-like, optional
+        Also write the figure there (PNG).
+    fig : matplotlib Figure or SubFigure, optional
+        Draw the panels, the legend and the title into it; by default into a new Figure.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
     n = len(states)
     cols = min(n, 3 if n <= 6 else 4)
     rows = -(-n // cols)
-    fig, axes = plt.subplots(rows, cols, figsize=(4.2 * cols + 2.4, 3.3 * rows),
-                             constrained_layout=True, squeeze=False)
+    fig = canvas.figure(fig, figsize=(4.2 * cols + 2.4, 3.3 * rows), layout="constrained")
+    axes = fig.subplots(rows, cols, squeeze=False)
     for i, s in enumerate(states):
         ax = axes.flat[i]
         _axes(ax, f"J{i + 1} {s.name} [{s.unit}]")
@@ -137,5 +167,4 @@ def plot_work_precision_states(points: list[Point], path, title: str, states) ->
     fig.legend(handles=_legend_handles(points), loc="outside right center", fontsize=9,
                frameon=False)
     fig.suptitle(title, fontsize=11)
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    return canvas.finish(fig, path)

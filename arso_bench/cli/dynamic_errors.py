@@ -73,9 +73,9 @@ def run(args) -> int:
         modes = {"problem": problem.name, "T": problem.T, "q": q,
                  "errors": {m.name: mode_errors(m, q) for m in methods}}
     if args.plot:
-        from ..analysis.dynamic_errors_plot import figure
+        from ..analysis.dynamic_errors_plot import plot_dynamic_errors
 
-        figure(methods, args.muT, args.plot)
+        plot_dynamic_errors(methods, args.muT, args.plot)
     if args.json:
         out = {"muT": args.muT, "wT": args.wT, "methods": [
             {k: json_number(v) if isinstance(v, float) else v for k, v in r.items()}

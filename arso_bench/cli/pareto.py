@@ -66,8 +66,9 @@ def run(args) -> int:
     if out is not None:
         try:
             out.mkdir(parents=True, exist_ok=True)
-            doc["figures"] = [str(draw(pset, problem, out / name, runs))
-                              for name, draw in FIGURES]
+            for name, draw in FIGURES:
+                draw(pset, problem, runs, path=out / name)
+            doc["figures"] = [str(out / name) for name, _ in FIGURES]
             (out / "pareto.json").write_text(json.dumps(doc) + "\n")
         except OSError as exc:
             raise parse.UsageError(f"--out {out}: {exc.strerror or exc}") from None

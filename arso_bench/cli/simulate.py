@@ -59,7 +59,7 @@ def run(args) -> int:
         write_csv(tr, out / "trajectory.csv")
         from ..analysis.trajectory_plot import plot_trajectory
 
-        plot_trajectory(tr, out / "trajectory.png", label)
+        plot_trajectory(tr, label, out / "trajectory.png")
         summary["files"] = [str(out / "trajectory.csv"), str(out / "trajectory.png")]
     if args.json:
         print(json.dumps(summary))

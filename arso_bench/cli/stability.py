@@ -83,8 +83,8 @@ def run(args) -> int:
         from ..analysis.stability_plot import plot_stability
 
         try:
-            plot_stability(result, args.plot, f"{problem.name}, {label} "
-                           f"({', '.join(f'{v:g}' for v in lambdas)})")
+            plot_stability(result, f"{problem.name}, {label} "
+                           f"({', '.join(f'{v:g}' for v in lambdas)})", args.plot)
         except OSError as exc:
             raise parse.UsageError(f"--plot {args.plot}: {exc.strerror or exc}") from None
     effect = _screen_effect(args, problem, lambdas) if args.screen_effect else None

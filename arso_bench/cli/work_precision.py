@@ -64,8 +64,8 @@ def run(args) -> int:
              f"in family {family}, budget {budget} per (N, T)")
     try:
         write_csv(points, files[0], problem.state_names)
-        plot_work_precision(points, files[1], title)
-        plot_work_precision_states(points, files[2], title, problem.states)
+        plot_work_precision(points, title, files[1])
+        plot_work_precision_states(points, title, problem.states, files[2])
     except OSError as exc:
         raise parse.UsageError(f"--out {args.out}: {exc.strerror or exc}") from None
     winners = front(points)

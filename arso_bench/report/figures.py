@@ -1,4 +1,4 @@
-"""The report's figures (PNG, matplotlib Agg), every number from the store.
+"""The report's figures, every number from the store.
 
 - ``convergence``: best-so-far score against evaluations, median and quartile band over the
   seeds, one panel per N.
@@ -9,6 +9,10 @@
   evaluations, targets log-spaced distances from the best known.
 - ``landscape``: the final lambdas of every N = 2 run over contours of the score.
 
+Each takes the store's records (and traces or the problem's facts) and a title, draws into
+the caller's ``fig`` (or ``ax``, one panel) or a new Figure (:mod:`arso_bench.analysis.canvas`),
+returns it and, given a path, writes it there (PNG).
+
 References
 ----------
 Hansen, Auger, Brockhoff, Tusar, "Anytime performance assessment in blackbox optimization
@@ -18,15 +22,14 @@ from __future__ import annotations
 
 import math
 
-import matplotlib
+import numpy as np
+from matplotlib import colormaps
+from matplotlib.patches import Rectangle
+from matplotlib.ticker import MaxNLocator
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402  (after choosing the backend)
-import numpy as np  # noqa: E402
-from matplotlib.ticker import MaxNLocator  # noqa: E402
-
-from .runtimes import ECDF_DISTANCES, best_known, curve, label, runtime, score_of  # noqa: E402
-from .tables import best_arso  # noqa: E402
+from ..analysis import canvas
+from .runtimes import ECDF_DISTANCES, best_known, curve, label, runtime, score_of
+from .tables import best_arso
 
 SCORE = "score [decades vs forward difference]"
 EVALS = "evaluations (the objective's count)"
@@ -40,7 +43,7 @@ def styles(labels: list[str]) -> dict[str, dict]:
 
     Ten colours, then the same ten dashed: a colour with its line style tells ~20 apart.
     """
-    palette = plt.get_cmap("tab10").colors
+    palette = colormaps["tab10"].colors
     out, i = {}, 0
     for name in sorted(labels):
         if name == "arso":
@@ -52,11 +55,12 @@ def styles(labels: list[str]) -> dict[str, dict]:
     return out
 
 
-def _panels(n: int, width: float = 5.2, height: float = 3.8):
+def _panels(n: int, fig=None, width: float = 5.2, height: float = 3.8):
+    """(fig, its first n Axes) on a grid of two columns: in ``fig``, or a new Figure."""
     cols = min(n, 2)
     rows = math.ceil(n / cols)
-    fig, axes = plt.subplots(rows, cols, figsize=(width * cols, height * rows), squeeze=False,
-                             layout="constrained")
+    fig = canvas.figure(fig, figsize=(width * cols, height * rows), layout="constrained")
+    axes = fig.subplots(rows, cols, squeeze=False)
     for ax in axes.ravel()[n:]:
         ax.set_visible(False)
     return fig, axes.ravel()[:n]
@@ -87,11 +91,12 @@ def _by_label(records):
     return dict(sorted(out.items()))
 
 
-def convergence(records, traces, title: str, path):
+def convergence(records, traces, title: str, path=None, *, fig=None):
+    """Best score so far against evaluations, one panel per N in ``fig`` (or a new Figure)."""
     Ns = sorted({r["N"] for r in records})
     style = styles(list(_by_label(records)))
     grid = np.unique(np.geomspace(1, max(r["budget"] for r in records), 200).round())
-    fig, axes = _panels(len(Ns))
+    fig, axes = _panels(len(Ns), fig)
     for ax, N in zip(axes, Ns):
         for name, runs in _by_label([r for r in records if r["N"] == N]).items():
             C = np.array([curve(traces.get(r["run_id"]), grid) for r in runs])
@@ -114,15 +119,17 @@ def convergence(records, traces, title: str, path):
     fig.suptitle(f"{title}: best score so far, median and quartiles over seeds "
                  f"(clipped at {CLIP:+g})")
     _legend(fig, axes)
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    return canvas.finish(fig, path)
 
 
-def scaling(records, traces, title: str, path, distance: float = 0.1):
+def scaling(records, traces, title: str, path=None, *, distance: float = 0.1, fig=None):
+    """Final score, and evaluations to ``distance`` decades of the best known, against N:
+    two panels in ``fig`` (or a new Figure)."""
     best = best_known(records)
     by = _by_label(records)
     style = styles(list(by))
-    fig, (a, b) = plt.subplots(1, 2, figsize=(12, 4.6), layout="constrained")
+    fig = canvas.figure(fig, figsize=(12, 4.6), layout="constrained")
+    a, b = fig.subplots(1, 2)
     for i, (name, runs) in enumerate(by.items()):
         Ns = sorted({r["N"] for r in runs})
         s = style[name]
@@ -151,17 +158,18 @@ def scaling(records, traces, title: str, path, distance: float = 0.1):
         ax.grid(alpha=0.3)
     fig.suptitle(f"{title}: cost and accuracy against the number of parameters")
     _legend(fig, (a, b))
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    return canvas.finish(fig, path)
 
 
-def fig4(records, facts, title: str, path):
+def fig4(records, facts, title: str, path=None, *, ax=None):
     """J of the best ARSO run per N, and of the best run of any optimizer per N (dotted),
-    each normalised to its smallest N, beside the paper's ARSO-N where it prints them."""
+    each normalised to its smallest N, beside the paper's ARSO-N where it prints them; in
+    ``ax`` (the legend on its figure) or a new Figure."""
     arso = best_arso(records, facts["problem"])
     anyone = {N: r for (p, N), r in best_known(records).items() if p == facts["problem"]}
-    fig, ax = plt.subplots(figsize=(7.5, 4.5), layout="constrained")
-    colors = plt.get_cmap("tab10" if len(facts["states"]) <= 10 else "tab20").colors
+    ax = canvas.axes(ax, figsize=(7.5, 4.5), layout="constrained")
+    fig = ax.figure
+    colors = colormaps["tab10" if len(facts["states"]) <= 10 else "tab20"].colors
     paper = {p["label"]: p["J"] for p in facts["published"]}
     Ns = sorted(arso or anyone)
     for best, source, line, marker in ((arso, "ARSO", "-", "o"),
@@ -190,17 +198,17 @@ def fig4(records, facts, title: str, path):
                  "optimizer (dotted), normalised to the smallest N (the paper's Fig. 4)")
     ax.grid(alpha=0.3, which="both")
     fig.legend(loc="outside right upper", fontsize=8, frameon=False)
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    return canvas.finish(fig, path)
 
 
-def ecdf(records, traces, title: str, path):
+def ecdf(records, traces, title: str, path=None, *, fig=None):
+    """Runtime ECDF over targets, one panel per N in ``fig`` (or a new Figure)."""
     best = best_known(records)
     Ns = sorted({r["N"] for r in records})
     style = styles(list(_by_label(records)))
     budget = max(r["budget"] for r in records)
     grid = np.unique(np.geomspace(1, budget, 300).round())
-    fig, axes = _panels(len(Ns))
+    fig, axes = _panels(len(Ns), fig)
     for ax, N in zip(axes, Ns):
         for name, runs in _by_label([r for r in records if r["N"] == N]).items():
             t = np.array([runtime(traces.get(r["run_id"]), score_of(best[(r["problem"], N)]) + d)
@@ -217,17 +225,18 @@ def ecdf(records, traces, title: str, path):
     fig.suptitle(f"{title}: runtime ECDF, {len(ECDF_DISTANCES)} targets "
                  f"{ECDF_DISTANCES[0]:g} to {ECDF_DISTANCES[-1]:g} decades above the best known")
     _legend(fig, axes)
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    return canvas.finish(fig, path)
 
 
-def landscape(records, facts, title: str, path):
+def landscape(records, facts, title: str, path=None, *, fig=None):
+    """The final lambdas of the N = 2 runs over contours of the score, and a zoom on the
+    best where the facts hold one: one or two panels in ``fig`` (or a new Figure)."""
     land = facts["landscape"]
     panels = [("all N = 2 finals", land["view"])] + \
         ([("zoom: the finals within 0.1 decades of the best", land["zoom"])]
          if land.get("zoom") else [])
-    fig, axes = plt.subplots(1, len(panels), figsize=(7.2 * len(panels), 6.0),
-                             layout="constrained", squeeze=False)
+    fig = canvas.figure(fig, figsize=(7.2 * len(panels), 6.0), layout="constrained")
+    axes = fig.subplots(1, len(panels), squeeze=False)
     runs = _by_label([r for r in records if r["N"] == 2 and r["lambdas"] is not None])
     style = styles(list(_by_label(records)))
     for ax, (name, g) in zip(axes[0], panels):
@@ -250,14 +259,13 @@ def landscape(records, facts, title: str, path):
         ax.set_title(name)
     if len(panels) == 2:
         z = land["zoom"]
-        axes[0, 0].add_patch(plt.Rectangle((z["lambda0"][0], z["lambda1"][0]),
-                                           z["lambda0"][-1] - z["lambda0"][0],
-                                           z["lambda1"][-1] - z["lambda1"][0], fill=False,
-                                           edgecolor="red", linewidth=1.2, zorder=5))
+        axes[0, 0].add_patch(Rectangle((z["lambda0"][0], z["lambda1"][0]),
+                                       z["lambda0"][-1] - z["lambda0"][0],
+                                       z["lambda1"][-1] - z["lambda1"][0], fill=False,
+                                       edgecolor="red", linewidth=1.2, zorder=5))
     fig.suptitle(f"{title}: final lambdas of the N = 2 runs over the score")
     _legend(fig, axes[0, :1])
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    return canvas.finish(fig, path)
 
 
 LANDMARKS = (("ab2", "*", "Adams-Bashforth 2 (1.5, -0.5)"),

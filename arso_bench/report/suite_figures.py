@@ -7,6 +7,8 @@
 - ``profiles``: Moré-Wild data profiles or Dolan-Moré performance profiles, one panel per tau.
 - ``critical_difference``: mean Friedman ranks with Nemenyi's critical difference.
 
+Each draws into the caller's ``fig`` (or ``ax``, one panel) or a new Figure
+(:mod:`arso_bench.analysis.canvas`), returns it and, given a path, writes it there (PNG).
 matplotlib is imported inside each function (a plain command does not pay for it).
 
 References
@@ -22,30 +24,20 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..analysis import canvas
 from . import ecdf
 from . import profiles as mw
 from .cells import AXES
 from .runtimes import ECDF_DISTANCES, label
 
 
-def _plt():
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-    return plt
-
-
-def _save(fig, path):
-    fig.savefig(path, dpi=110)
-    _plt().close(fig)
-
-
-def art_scaling(rows: list[dict], distances, title: str, path):
-    """``rows`` from :func:`arso_bench.report.ert.table` (one axis)."""
+def art_scaling(rows: list[dict], distances, title: str, path=None, *, fig=None):
+    """aRT against N, one panel per distance in ``fig`` (or a new Figure); ``rows`` from
+    :func:`arso_bench.report.ert.table` (one axis)."""
     from .figures import _legend, _panels, styles
     axis = rows[0]["axis"]
     style = styles(sorted({r["optimizer"] for r in rows}))
-    fig, axes = _panels(len(distances))
+    fig, axes = _panels(len(distances), fig)
     per_N = axis == "evaluations"
     for ax, d in zip(axes, distances):
         for name in sorted(style):
@@ -72,17 +64,19 @@ def art_scaling(rows: list[dict], distances, title: str, path):
     fig.suptitle(f"{title}: average runtime (aRT) with simulated restarts\nband: 10-90 % of "
                  "restarted runtimes; no point: no run reached the target", fontsize=10)
     _legend(fig, axes)
-    _save(fig, path)
+    return canvas.finish(fig, path)
 
 
-def ecdf_suite(records: list[dict], traces: dict, axis: str, title: str, path):
-    """Per N: the share of (run, target) pairs over every problem instance reached against
-    cost / N, with the virtual best solver (:func:`arso_bench.report.ecdf.runtimes`)."""
+def ecdf_suite(records: list[dict], traces: dict, axis: str, title: str, path=None, *,
+               fig=None):
+    """Per N, a panel in ``fig`` (or a new Figure): the share of (run, target) pairs over
+    every problem instance reached against cost / N, with the virtual best solver
+    (:func:`arso_bench.report.ecdf.runtimes`)."""
     from .figures import _legend, _log, _panels, styles
     per_N = ecdf.runtimes(records, traces, ECDF_DISTANCES, axis)
     style = styles(sorted({label(r) for r in records}))
     style[ecdf.VBS] = dict(color="0.5", marker="", linestyle=":", linewidth=3.0)
-    fig, axes = _panels(len(per_N))
+    fig, axes = _panels(len(per_N), fig)
     for ax, (N, t) in zip(axes, per_N.items()):
         values = np.concatenate(list(t.values()))
         finite = values[np.isfinite(values) & (values > 0)]
@@ -104,14 +98,16 @@ def ecdf_suite(records: list[dict], traces: dict, axis: str, title: str, path):
                  f"({ECDF_DISTANCES[0]:g} to {ECDF_DISTANCES[-1]:g} decades above the best "
                  "known)\nand every problem instance", fontsize=10)
     _legend(fig, axes)
-    _save(fig, path)
+    return canvas.finish(fig, path)
 
 
-def profiles(records: list[dict], traces: dict, kind: str, axis: str, title: str, path):
-    """Data (``kind="data"``) or performance (``"performance"``) profiles, a panel per tau."""
+def profiles(records: list[dict], traces: dict, kind: str, axis: str, title: str, path=None,
+             *, fig=None):
+    """Data (``kind="data"``) or performance (``"performance"``) profiles, a panel per tau
+    in ``fig`` (or a new Figure)."""
     from .figures import _legend, _panels, styles
     style = styles(sorted({label(r) for r in records}))
-    fig, axes = _panels(len(mw.TAUS))
+    fig, axes = _panels(len(mw.TAUS), fig)
     for ax, tau in zip(axes, mw.TAUS):
         problems, solvers, t, units = mw.solve_costs(records, traces, tau, axis)
         if kind == "data":
@@ -142,17 +138,17 @@ def profiles(records: list[dict], traces: dict, kind: str, axis: str, title: str
     fig.suptitle(f"{title}: {what}\na problem is one (problem, instance, N, seed); "
                  "solved when f0 - f >= (1 - tau)(f0 - f_L)", fontsize=10)
     _legend(fig, axes)
-    _save(fig, path)
+    return canvas.finish(fig, path)
 
 
 def critical_difference(names: list[str], ranks: np.ndarray, cd: float, blocks: int,
-                        title: str, path):
-    """Methods on the mean-rank axis (1 best, left); a bar joins each maximal run of methods
-    whose mean ranks differ by less than the critical difference."""
-    plt = _plt()
+                        title: str, path=None, *, ax=None):
+    """Methods on the mean-rank axis (1 best, left), in ``ax`` (or a new Figure); a bar
+    joins each maximal run of methods whose mean ranks differ by less than the critical
+    difference."""
     order = np.argsort(ranks)
     k = len(names)
-    fig, ax = plt.subplots(figsize=(9, 1.2 + 0.28 * k), layout="constrained")
+    ax = canvas.axes(ax, figsize=(9, 1.2 + 0.28 * k), layout="constrained")
     for row, j in enumerate(order):
         y = -row - 1
         ax.plot([ranks[j], ranks[j]], [0, y], color="0.4", linewidth=0.8)
@@ -180,4 +176,4 @@ def critical_difference(names: list[str], ranks: np.ndarray, cd: float, blocks: 
     ax.set_xlabel("mean rank (1 best)")
     ax.set_title(f"{title}: Friedman mean ranks over {blocks} blocks, Nemenyi CD at 5 %",
                  fontsize=9)
-    _save(fig, path)
+    return canvas.finish(ax.figure, path)
