@@ -114,6 +114,17 @@ print(matplotlib.get_backend())
     assert out.split() == ["svg"]
 
 
+@pytest.mark.parametrize("chosen, used", [(None, "agg"), ("svg", "svg")])
+def test_the_command_line_draws_with_agg_unless_a_backend_is_chosen(chosen, used):
+    out = run_python("""
+import os
+from arso_bench.cli.main import main
+main(["list"])
+print(os.environ["MPLBACKEND"])
+""", MPLBACKEND=chosen)
+    assert out.split()[-1] == used
+
+
 # --- figures ------------------------------------------------------------------------------
 
 def drawn_on(draw, target: str, panels=1):
