@@ -77,7 +77,9 @@ def test_hostile_setup_ends_in_order(name, where):
 def test_silent(name, capfd):
     run(name, 100)
     out, err = capfd.readouterr()
-    assert out == "" and err == ""
+    # Only the package's own notice of a first compile, on a cold kernel cache, may be said.
+    said = [line for line in err.splitlines() if not line.startswith("arso-bench: compil")]
+    assert out == "" and said == []
 
 
 def test_gradient_methods_are_charged_for_gradients():

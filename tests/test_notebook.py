@@ -190,3 +190,40 @@ def test_report_figures_draw_where_asked_and_a_build_leaves_none_open(local_stor
     paths = build(copy)["paths"]
     assert len([p for p in paths if p.suffix == ".png"]) == 13
     assert plt.get_fignums() == []
+
+
+# --- the first compile of a problem's kernels ---------------------------------------------
+
+# As a run starts: the compiled rhs checked (compiled alone, quickly), then J, then the
+# batched kernel, which compiles too.
+SPRING = """
+import sys
+import numpy as np
+from arso_bench import Problem, State, performance_index
+from arso_bench.engine.validate import check_compiled
+p = Problem("spring", (State("y"), State("v")), lambda x, u: (x[1], -3.0 * x[0] + u[0]),
+            lambda t: (np.sin(t),), x0=(0.0, 0.0), T=0.5, horizon=10.0)
+check_compiled(p)
+print("checked", file=sys.stderr)
+performance_index(p, np.array([1.5, -0.5]))
+performance_index(p, np.array([[1.5, -0.5], [1.0, 0.0]]))
+"""
+
+
+def compile_lines(**env) -> list[str]:
+    done = subprocess.run([sys.executable, "-P", "-c", SPRING], capture_output=True, text=True,
+                          env={**os.environ, "NUMBA_DISABLE_JIT": "0", **env}, timeout=600)
+    assert done.returncode == 0, done.stderr
+    return done.stderr.splitlines()
+
+
+def test_the_first_compile_of_a_problem_says_so_and_a_load_from_the_cache_does_not(tmp_path):
+    first = compile_lines(ARSO_BENCH_CACHE_DIR=str(tmp_path), ARSO_BENCH_CACHE="1")
+    assert first[:2] == ["checked",
+                         "arso-bench: compiling the kernels of spring (once per machine) ..."]
+    assert first[2].startswith("arso-bench: compiled the kernels of spring in ")
+    assert first[2].endswith(" s") and len(first) == 3
+    assert compile_lines(ARSO_BENCH_CACHE_DIR=str(tmp_path), ARSO_BENCH_CACHE="1") == ["checked"]
+    off = compile_lines(ARSO_BENCH_CACHE_DIR=str(tmp_path), ARSO_BENCH_CACHE="0")
+    assert off[1] == ("arso-bench: compiling the kernels of spring (not cached: in every "
+                      "process) ...") and len(off) == 3

@@ -113,4 +113,6 @@ def test_a_finished_sweep_leaks_no_semaphore(tmp_path):
                           text=True, timeout=300)
     assert done.returncode == 0, done.stderr
     assert "leaked" not in done.stderr and "resource_tracker" not in done.stderr, done.stderr
-    assert done.stderr == ""
+    # Only the notice of a first compile, on a cold kernel cache, may be said.
+    assert [line for line in done.stderr.splitlines()
+            if not line.startswith("arso-bench: compil")] == []

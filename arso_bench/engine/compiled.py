@@ -16,6 +16,9 @@ from typing import Callable
 _SOURCE = Path(__file__).with_name("kernel_source.py")
 # How the rhs itself is compiled (part of the cache key, as the kernel source is).
 RHS_JIT = dict(error_model="numpy", nogil=True)
+# The kernels whose first compile is announced: each takes seconds; the rhs alone (xdot, for
+# the load-time check and the steppers) a fraction of one.
+ANNOUNCED = ("J", "J_batch", "trajectory")
 
 
 class Kernels:
@@ -37,24 +40,27 @@ class Kernels:
         The digest naming them (:func:`.kernel_cache.digest`).
     """
 
-    def __init__(self, rhs: Callable, n: int):
-        self._rhs, self.n = rhs, n
+    def __init__(self, rhs: Callable, n: int, name: str | None = None):
+        self._rhs, self.n, self._name = rhs, n, name
 
     def __getattr__(self, name):
         # Only reached while the attributes are missing: the first use builds them (and
         # imports numba), later uses find them in the instance dict at no cost.
         if name not in ("rhs", "J", "J_batch", "trajectory", "cached", "key"):
             raise AttributeError(name)
-        self.__dict__.update(_build(self._rhs, self.n))
+        self.__dict__.update(_build(self._rhs, self.n, self._name))
         return self.__dict__[name]
 
 
 _kernels: dict[str, dict] = {}
 
 
-def kernels(rhs: Callable, n: int) -> Kernels:
-    """The kernels for ``rhs`` with n states (built lazily, one set per digest and process)."""
-    return Kernels(rhs, n)
+def kernels(rhs: Callable, n: int, name: str | None = None) -> Kernels:
+    """The kernels for ``rhs`` with n states (built lazily, one set per digest and process).
+
+    ``name``, the problem's, is what stderr names while they compile (silent without one).
+    """
+    return Kernels(rhs, n, name)
 
 
 def source(n: int) -> str:
@@ -70,20 +76,21 @@ def source(n: int) -> str:
             f"def store(d, out):\n{body}")
 
 
-def _build(rhs: Callable, n: int) -> dict:
+def _build(rhs: Callable, n: int, name: str | None) -> dict:
     from . import kernel_cache
 
     try:
         key = kernel_cache.digest(source(n), sorted(RHS_JIT.items()), rhs, kernel_cache.host())
     except kernel_cache.Uncacheable:
-        return load(rhs, n, None)
+        return load(rhs, n, None, name)
     if key not in _kernels:
-        _kernels[key] = load(rhs, n, key)
+        _kernels[key] = load(rhs, n, key, name)
     return _kernels[key]
 
 
-def load(rhs: Callable, n: int, key: str | None) -> dict:
-    """The entry points, from the cache file named ``key`` (compiled in memory if None).
+def load(rhs: Callable, n: int, key: str | None, name: str | None = None) -> dict:
+    """The entry points, from the cache file named ``key`` (compiled in memory if None);
+    their first compile names ``name`` on stderr (if given).
 
     Not memoised: ``bench`` times a compile into an empty cache and a load from it.
     """
@@ -93,6 +100,6 @@ def load(rhs: Callable, n: int, key: str | None) -> dict:
 
     f = numba.njit(**RHS_JIT)(rhs)
     module, cached = kernel_cache.load(source(n), key or "uncacheable", {"f": f},
-                                       cache=key is not None)
+                                       cache=key is not None, label=name, kernels=ANNOUNCED)
     return dict(rhs=module.xdot, J=module.J, J_batch=module.J_batch,
                 trajectory=module.trajectory, cached=cached, key=key)

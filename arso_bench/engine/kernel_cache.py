@@ -14,7 +14,9 @@ rhs reads from its module, or to a function it calls in another file, would load
   unique module name with the compiled rhs bound in its namespace, and lets numba cache the
   functions of that real file beside it, in ``__pycache__`` (numba writes atomically too).
   A file's name is its key, so a cached file is never stale;
-- a damaged entry (a truncated or foreign numba file, a cut-off source) is compiled again.
+- a damaged entry (a truncated or foreign numba file, a cut-off source) is compiled again;
+- compiling takes seconds, so the first compile of a module's kernels in a process (not a
+  load from the cache) says so on stderr, naming the problem, and how long it took.
 
 The directory and the off switch (``ARSO_BENCH_CACHE_DIR``, ``ARSO_BENCH_CACHE=0``) are
 :mod:`.memo`'s. A directory that cannot be written falls back to compiling in memory.
@@ -24,13 +26,14 @@ from __future__ import annotations
 import importlib.util
 import itertools
 import sys
+import time
 import types
 from collections import Counter
 from pathlib import Path
 
 import numba
 import numpy as np
-from numba.core.caching import FunctionCache
+from numba.core.caching import FunctionCache, NullCache
 
 from ..version import __version__
 from .digest import Uncacheable, digest  # noqa: F401  (re-exported)
@@ -60,10 +63,43 @@ def host() -> tuple:
     return _host
 
 
+class Notice:
+    """The lines on stderr while one module's kernels are compiled: the first compile of one
+    of them in the process says that it starts and, once that kernel is compiled (with the
+    functions it calls), how long it took. Later compiles of the module are silent.
+
+    numba tells a function's cache of each compile (a miss) and of its end (a save), so
+    this costs nothing where kernels run.
+    """
+
+    def __init__(self, label: str, cached: bool):
+        self.label, self.cached = label, cached
+        self.first = None  # the cache of the kernel whose compile was announced
+        self.started = None
+
+    def compiling(self, cache) -> None:
+        if self.started is not None:
+            return
+        self.first, self.started = cache, time.perf_counter()
+        where = "once per machine" if self.cached else "not cached: in every process"
+        print(f"arso-bench: compiling the kernels of {self.label} ({where}) ...",
+              file=sys.stderr, flush=True)
+
+    def compiled(self, cache) -> None:
+        if cache is self.first:
+            self.first = None
+            print(f"arso-bench: compiled the kernels of {self.label} in "
+                  f"{time.perf_counter() - self.started:.1f} s", file=sys.stderr, flush=True)
+
+
 class _RecoveringCache(FunctionCache):
-    """numba's per-function cache, counting its traffic, and discarding an entry it cannot
-    read (numba raises on a truncated or foreign file) so that the function is compiled and
-    saved again."""
+    """numba's per-function cache, counting its traffic, discarding an entry it cannot read
+    (numba raises on a truncated or foreign file) so that the function is compiled and saved
+    again, and telling ``notice`` (if any) of each compile."""
+
+    def __init__(self, py_func, notice: Notice | None = None):
+        super().__init__(py_func)
+        self.notice = notice
 
     def load_overload(self, sig, target_context):
         try:
@@ -71,43 +107,72 @@ class _RecoveringCache(FunctionCache):
         except Exception:
             STATS["recovered"] += 1
             self.flush()  # an empty index: the compile that follows saves a whole entry
-            return None
+            loaded = None
         if loaded is not None:
             STATS["hits"] += 1
+        elif self.notice is not None:
+            self.notice.compiling(self)
         return loaded
 
     def save_overload(self, sig, data):
         super().save_overload(sig, data)
         STATS["saves"] += 1
+        if self.notice is not None:
+            self.notice.compiled(self)
 
 
-def load(source: str, key: str, bindings: dict, *, cache: bool
-         ) -> tuple[types.ModuleType, bool]:
+class _Uncached(NullCache):
+    """numba's absent cache (every call of a new signature compiles), telling ``notice`` of
+    each compile."""
+
+    def __init__(self, notice: Notice):
+        self.notice = notice
+
+    def load_overload(self, sig, target_context):
+        self.notice.compiling(self)
+
+    def save_overload(self, sig, data):
+        self.notice.compiled(self)
+
+
+def load(source: str, key: str, bindings: dict, *, cache: bool, label: str | None = None,
+         kernels: tuple[str, ...] = ()) -> tuple[types.ModuleType, bool]:
     """The module of ``source`` with ``bindings`` in its namespace, and whether it is cached.
 
     With ``cache``, the cache on and its directory writable, the module is the file
     ``k<key>.py`` of the cache and its numba functions are cached by numba; otherwise it is
-    compiled from the string, in memory.
+    compiled from the string, in memory. With a ``label`` (a problem's name), the first
+    compile of one of the functions named in ``kernels`` says so on stderr (:class:`Notice`).
     """
     path = _write(source, key) if cache and enabled() else None
     name = f"arso_bench_kernels_{key[:16]}_{next(_loaded)}"
+    notice = Notice(label, path is not None) if label is not None else None
     if path is None:
         module = types.ModuleType(name)
         module.__dict__.update(bindings)
         # numba finds a function's module through sys.modules (to rebuild its globals).
         sys.modules[name] = module
         exec(compile(source, f"<arso-bench kernels {key[:12]}>", "exec"), module.__dict__)
+        for dispatcher in _own(module):
+            if notice is not None and dispatcher.__name__ in kernels:
+                dispatcher._cache = _Uncached(notice)
         return module, False
     spec = importlib.util.spec_from_file_location(name, path)
     module = importlib.util.module_from_spec(spec)
     module.__dict__.update(bindings)
     sys.modules[name] = module
     spec.loader.exec_module(module)
-    for value in list(vars(module).values()):
-        if (isinstance(value, numba.core.dispatcher.Dispatcher)
-                and getattr(value.py_func, "__module__", None) == name):
-            value._cache = _RecoveringCache(value.py_func)
+    for dispatcher in _own(module):
+        told = notice if dispatcher.__name__ in kernels else None
+        dispatcher._cache = _RecoveringCache(dispatcher.py_func, told)
     return module, True
+
+
+def _own(module: types.ModuleType) -> list:
+    """The numba functions defined by ``module``, not the ones bound into it."""
+    return [value for value in list(vars(module).values())
+            if isinstance(value, numba.core.dispatcher.Dispatcher)
+            and getattr(value.py_func, "__module__", None) == module.__name__]
 
 
 def _write(source: str, key: str) -> Path | None:

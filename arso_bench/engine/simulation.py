@@ -44,7 +44,7 @@ def _build_grid(problem: Problem) -> Grid:
     U = problem.sample_control(np.arange(problem.M) * problem.T)
     lo, hi = problem.limits
     return Grid(U, rk4_reference(problem), np.array(problem.x0), np.ascontiguousarray(lo),
-                np.ascontiguousarray(hi), kernels(problem.rhs, problem.n))
+                np.ascontiguousarray(hi), kernels(problem.rhs, problem.n, problem.name))
 
 
 def reference(problem: Problem) -> np.ndarray:

@@ -139,7 +139,7 @@ def _relative(a: np.ndarray, b: np.ndarray) -> np.ndarray:
 
 
 def _compiled_error(problem, X, U, F, t) -> float:
-    f = kernels(problem.rhs, problem.n).rhs
+    f = kernels(problem.rhs, problem.n, problem.name).rhs
     try:
         C = np.array([_call(f, x, u) for x, u in zip(X, U)])
     except Exception as exc:
