@@ -9,7 +9,7 @@ from scipy.integrate import solve_ivp
 
 from arso_bench import adams_bashforth, get_problem, performance_index, reference
 from arso_bench.engine.naive import naive_J
-from arso_bench.engine.symbolic import J_function
+from arso_bench.engine.symbolic import J_function, rhs_expression
 from arso_bench.problems import cartpole, cstr, dc_motor, smib, twolink_arm, vanderpol
 
 SYSTEMS = ("vanderpol", "vanderpol-stiff", "cartpole", "twolink-arm", "smib", "cstr", "dc-motor")
@@ -20,7 +20,7 @@ MODULES = {"vanderpol": vanderpol, "vanderpol-stiff": vanderpol, "cartpole": car
 def jacobian(problem, x, u):
     """The exact Jacobian d(rhs)/dx from CasADi, at (x, u)."""
     xs, us = casadi.SX.sym("x", problem.n), casadi.SX.sym("u", problem.r)
-    f = casadi.vertcat(*problem.rhs(casadi.vertsplit(xs), casadi.vertsplit(us)))
+    f = rhs_expression(problem, xs, us)
     return casadi.Function("A", [xs, us], [casadi.jacobian(f, xs)])(x, u).full()
 
 
