@@ -3,8 +3,8 @@
 A :class:`~arso_bench.problem.Problem` is frozen, but its grid, its validation, its symbolic
 functions and its linearisation cost from milliseconds to minutes and are asked for many
 times: each is computed by one function, on first use, into one field here. Fields that
-hold an object of a higher layer are typed ``Any`` (with the type named beside them), since
-this module, below them all, cannot import them.
+hold an object of a higher layer are typed ``Any`` (the attributes below name the type),
+since this module, below every layer that fills it, cannot import them.
 """
 from __future__ import annotations
 

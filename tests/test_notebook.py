@@ -1,6 +1,8 @@
 """The package from a notebook: importing it changes no global state of the libraries it
-uses (CasADi's numpy mode, matplotlib's backend), and what it draws or caches is the
-caller's to keep.
+uses (CasADi's numpy mode, matplotlib's backend); a figure function draws where it is asked
+and returns the Figure, leaving none open in pyplot; what a problem computes once is kept
+in named fields; and the seconds of a first compile are announced, a load from the kernel
+cache is not.
 
 Global state is checked in a fresh process, where nothing else has set it first.
 """
@@ -211,6 +213,7 @@ performance_index(p, np.array([[1.5, -0.5], [1.0, 0.0]]))
 
 
 def compile_lines(**env) -> list[str]:
+    """The lines on stderr of SPRING in a fresh process, JIT on, with ``env``."""
     done = subprocess.run([sys.executable, "-P", "-c", SPRING], capture_output=True, text=True,
                           env={**os.environ, "NUMBA_DISABLE_JIT": "0", **env}, timeout=600)
     assert done.returncode == 0, done.stderr
