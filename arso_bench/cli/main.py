@@ -49,7 +49,7 @@ def build_parser() -> argparse.ArgumentParser:
 def main(argv: list[str] | None = None) -> int:
     # The command line only writes figures to files: a plugin that imports pyplot must not
     # open windows, nor load a GUI toolkit into a worker process. A backend the user chose
-    # (MPLBACKEND) wins, and so does the backend of a session that has imported matplotlib.
+    # (MPLBACKEND) wins, and so does that of a caller (a notebook) that imported matplotlib.
     if "matplotlib" not in sys.modules:
         os.environ.setdefault("MPLBACKEND", "agg")
     try:
