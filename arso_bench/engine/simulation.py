@@ -35,16 +35,16 @@ class Grid:
 def grid(problem: Problem) -> Grid:
     """The problem's grid data, cached on the problem."""
     cache = problem._cache
-    if "grid" not in cache:
-        cache["grid"] = _build_grid(problem)
-    return cache["grid"]
+    if cache.grid is None:
+        cache.grid = _build_grid(problem)
+    return cache.grid
 
 
 def _build_grid(problem: Problem) -> Grid:
     U = problem.sample_control(np.arange(problem.M) * problem.T)
     lo, hi = problem.limits
     return Grid(U, rk4_reference(problem), np.array(problem.x0), np.ascontiguousarray(lo),
-                np.ascontiguousarray(hi), kernels(problem.rhs, problem.n))
+                np.ascontiguousarray(hi), kernels(problem.rhs, problem.n, problem.name))
 
 
 def reference(problem: Problem) -> np.ndarray:

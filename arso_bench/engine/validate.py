@@ -80,20 +80,20 @@ class Validation:
 def validate(problem: Problem) -> Validation:
     """Check the rhs's batched and symbolic paths against the Python one (cached)."""
     cache = problem._cache
-    if "validation" not in cache:
-        cache["validation"] = _validate(problem)
-    return cache["validation"]
+    if cache.validation is None:
+        cache.validation = _validate(problem)
+    return cache.validation
 
 
 def check_compiled(problem: Problem) -> float:
     """The compiled rhs's largest relative difference from the Python one at the check's
     points (cached); a ProblemError above VALUE_RTOL."""
     cache = problem._cache
-    if "compiled_check" not in cache:
+    if cache.compiled_error is None:
         X, U, F, t = _points(problem)
         with np.errstate(all="ignore"):
-            cache["compiled_check"] = _compiled_error(problem, X, U, F, t)
-    return cache["compiled_check"]
+            cache.compiled_error = _compiled_error(problem, X, U, F, t)
+    return cache.compiled_error
 
 
 def require_symbolic(problem: Problem, what: str) -> None:
@@ -139,7 +139,7 @@ def _relative(a: np.ndarray, b: np.ndarray) -> np.ndarray:
 
 
 def _compiled_error(problem, X, U, F, t) -> float:
-    f = kernels(problem.rhs, problem.n).rhs
+    f = kernels(problem.rhs, problem.n, problem.name).rhs
     try:
         C = np.array([_call(f, x, u) for x, u in zip(X, U)])
     except Exception as exc:
@@ -172,12 +172,12 @@ def _batched(problem, X, U, F) -> tuple[bool, str]:
 def _symbolic(problem, X, U, F, t) -> tuple[bool, str, float, float]:
     import casadi as ca
 
-    from . import symbolic  # noqa: F401  (numpy mode: ufuncs on SX dispatch to CasADi)
+    from .symbolic import rhs_expression
 
     n, r = problem.n, problem.r
     x, u = ca.SX.sym("x", n), ca.SX.sym("u", r)
     try:
-        xdot = ca.vertcat(*[ca.SX(v) for v in problem.rhs(ca.vertsplit(x), ca.vertsplit(u))])
+        xdot = rhs_expression(problem, x, u)
     except Exception as exc:
         return False, (f"rhs cannot be traced on CasADi symbols ({type(exc).__name__}: "
                        f"{_first_line(exc)}), so exact gradients and the linearisation are "
