@@ -168,13 +168,16 @@ def test_a_jacobian_error_in_a_small_row_beside_a_large_one_is_flagged():
 
 def test_the_symbolic_path_passes_a_jacobian_error_up_to_one_and_refuses_above(monkeypatch):
     p = get_problem("oscillator")
-    for e, symbolic in ((1.0, True), (1.5, False)):
+    try:
+        for e, symbolic in ((1.0, True), (1.5, False)):
+            p._cache.validation = None
+            monkeypatch.setattr(V, "_jacobian_error",
+                                lambda problem, X, U, F, A, e=e: np.full(A.shape, e))
+            v = V.validate(p)
+            assert v.symbolic == symbolic and v.jacobian_error == e
+            assert ("differs from central differences" in v.reason) == (not symbolic)
+    finally:  # the problem is this process's: the next test validates it for real
         p._cache.validation = None
-        monkeypatch.setattr(V, "_jacobian_error",
-                            lambda problem, X, U, F, A, e=e: np.full(A.shape, e))
-        v = V.validate(p)
-        assert v.symbolic == symbolic and v.jacobian_error == e
-        assert ("differs from central differences" in v.reason) == (not symbolic)
 
 
 def test_relative_differences_count_agreeing_infinities_as_equal():
