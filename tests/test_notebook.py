@@ -39,9 +39,6 @@ from arso_bench.report import figures, suite_figures
 from arso_bench.report.build import build
 from arso_bench.report.runtimes import as_arrays
 from arso_bench.scoring import J_scale
-from test_harness import local_store
-
-__all__ = ["local_store"]  # the session fixture, shared with test_harness
 
 # Every module of the installed package, as a notebook might import them (not __main__,
 # which runs the command line).
@@ -71,6 +68,7 @@ def run_python(script: str, **env) -> str:
     return done.stdout
 
 
+@pytest.mark.process
 def test_casadi_numpy_mode_is_the_callers_after_imports_and_gradients():
     # -1 (legacy, silent) is neither CasADi's default nor the mode a trace sets.
     out = run_python('''
@@ -108,6 +106,7 @@ def test_what_a_problem_computes_once_is_kept_in_named_fields():
     assert stability_screen(p) is cache.stability_screen is stability_screen(p)
 
 
+@pytest.mark.process
 def test_importing_the_package_keeps_the_backend_the_user_chose():
     out = run_python(IMPORT_ALL + """
 import matplotlib
@@ -116,6 +115,7 @@ print(matplotlib.get_backend())
     assert out.split() == ["svg"]
 
 
+@pytest.mark.process
 @pytest.mark.parametrize("chosen, used", [(None, "agg"), ("svg", "svg")])
 def test_the_command_line_draws_with_agg_unless_a_backend_is_chosen(chosen, used):
     out = run_python("""
@@ -220,6 +220,8 @@ def compile_lines(**env) -> list[str]:
     return done.stderr.splitlines()
 
 
+@pytest.mark.slow
+@pytest.mark.process
 def test_the_first_compile_of_a_problem_says_so_and_a_load_from_the_cache_does_not(tmp_path):
     first = compile_lines(ARSO_BENCH_CACHE_DIR=str(tmp_path), ARSO_BENCH_CACHE="1")
     assert first[:2] == ["checked",
