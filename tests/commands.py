@@ -27,3 +27,9 @@ def in_a_process(*args: str, env=None, cwd=None, timeout=300) -> subprocess.Comp
     never a checkout in the working directory)."""
     return subprocess.run([sys.executable, "-P", "-m", "arso_bench", *args], capture_output=True,
                           text=True, env=env, cwd=cwd, timeout=timeout)
+
+
+def said(stderr: str) -> list[str]:
+    """The lines a command wrote to stderr, less the package's notice of a first compile
+    (which a cold kernel cache prints, and a warm one does not)."""
+    return [line for line in stderr.splitlines() if not line.startswith("arso-bench: compil")]

@@ -27,6 +27,7 @@ from arso_bench.cli import parse
 from arso_bench.cli.main import build_parser, main
 
 from builtin import builtin
+from commands import said
 from sweeps import read_lines, small_plan
 
 
@@ -414,19 +415,19 @@ def test_cut_off_last_line_costs_one_warning_and_no_run(local_store, tmp_path, c
     directory = tmp_path / "store"
     records = cut_store(local_store, directory)
     assert main(["report", str(directory)]) == 0
-    err = capsys.readouterr().err.splitlines()
+    err = said(capsys.readouterr().err)
     assert err == [f"arso-bench: warning: {directory / 'runs.jsonl'}: the last line was cut "
                    "off (an interrupted write); ignored it (read-only)"]
     assert main(["pareto", "--problem", "oscillator", "--grid", "3", "--weights", "1",
                  "--runs", str(directory / "runs.jsonl")]) == 0
-    err = capsys.readouterr().err.splitlines()
+    err = said(capsys.readouterr().err)
     assert err == [f"arso-bench: warning: {directory / 'runs.jsonl'}: the last line was cut "
                    "off (an interrupted write); ignored it (read-only)"]
     argv = ["run", "--optimizers", "arso,nelder-mead", "--problems", "oscillator",
             "--params", "1,2", "--seeds", "2", "--budget", "400", "--jobs", "1",
             "--out", str(directory), "--resume", "--quiet"]
     assert main(argv) == 0
-    err = capsys.readouterr().err.splitlines()
+    err = said(capsys.readouterr().err)
     assert err == [f"arso-bench: warning: {directory / 'runs.jsonl'}: the last line was cut "
                    "off (an interrupted write); dropped it"]
     resumed = read_lines(directory / "runs.jsonl")

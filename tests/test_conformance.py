@@ -15,6 +15,7 @@ from arso_bench import get_optimizer, optimize
 from arso_bench.plugins import optimizers as registry
 
 from builtin import conformance_optimizers
+from commands import said
 
 NAMES = conformance_optimizers()
 GRADIENT_NAMES = [name for name in NAMES if get_optimizer(name).uses_gradient]
@@ -80,9 +81,7 @@ def test_hostile_setup_ends_in_order(name, where):
 def test_silent(name, capfd):
     run(name, 100)
     out, err = capfd.readouterr()
-    # Only the package's own notice of a first compile, on a cold kernel cache, may be said.
-    said = [line for line in err.splitlines() if not line.startswith("arso-bench: compil")]
-    assert out == "" and said == []
+    assert out == "" and said(err) == []
 
 
 def test_gradient_methods_are_charged_for_gradients():

@@ -14,6 +14,8 @@ from pathlib import Path
 
 import pytest
 
+from commands import said
+
 # Runs that would take minutes: the sweep is killed in the middle of its first two.
 LONG = ["run", "--optimizers", "arso", "--option", "arso:restart=random", "--problems",
         "oscillator", "--params", "1", "--seeds", "2", "--budget", "100000000", "--jobs", "2",
@@ -118,6 +120,4 @@ def test_a_finished_sweep_leaks_no_semaphore(tmp_path):
                           text=True, timeout=300)
     assert done.returncode == 0, done.stderr
     assert "leaked" not in done.stderr and "resource_tracker" not in done.stderr, done.stderr
-    # Only the notice of a first compile, on a cold kernel cache, may be said.
-    assert [line for line in done.stderr.splitlines()
-            if not line.startswith("arso-bench: compil")] == []
+    assert said(done.stderr) == []

@@ -24,6 +24,7 @@ from arso_bench.harness.sweep import sweep
 from arso_bench.harness.record import failed
 from arso_bench.report.build import build
 
+from commands import said
 from sweeps import BAD, comparable, comparable_trace, read_lines, small_plan
 
 
@@ -59,9 +60,7 @@ def test_optimizer_raising_mid_run_is_an_error_record_and_the_sweep_goes_on(tmp_
          "--problems", "oscillator", "--params", "1,2", "--seeds", "1", "--budget", "100",
          "--jobs", "1", "--out", str(tmp_path / "store")],
         env={**os.environ, "PYTHONPATH": path}, capture_output=True, text=True, timeout=300)
-    # Only the notice of a first compile, on a cold kernel cache, may be said.
-    said = [line for line in out.stderr.splitlines() if not line.startswith("arso-bench: compil")]
-    assert out.returncode == 0 and said == [], out.stderr
+    assert out.returncode == 0 and said(out.stderr) == [], out.stderr
     assert out.stdout.startswith("4 runs done (1 errors)")
     records = {(r["optimizer"], r["N"]): r for r in read_lines(tmp_path / "store" / "runs.jsonl")}
     assert len(records) == 4
