@@ -42,9 +42,14 @@ def pytest_sessionstart(session):
     processes. On a machine whose cache holds them already this costs a second or two."""
     if hasattr(session.config, "workerinput") or os.environ.get("ARSO_BENCH_CACHE") == "0":
         return
+    # The oscillator, which the sweeps of the tests run, gets its batched and trajectory
+    # kernels too: worker processes of a sweep must not compile one of them at once.
     code = ("import sys, arso_bench as a\n"
             "for name in sys.argv[1:]:\n"
-            "    a.J_scale(a.get_problem(name))")
+            "    p = a.get_problem(name)\n"
+            "    a.J_scale(p)\n"
+            "    if name == 'oscillator':\n"
+            "        a.performance_index(p, [[1.0], [1.5]]), a.simulate(p, [1.0])")
     names = builtin("problems")
     warming = [subprocess.Popen([sys.executable, "-P", "-c", code, *names[i::2]],
                                 stdout=subprocess.DEVNULL) for i in range(2)]
