@@ -149,20 +149,24 @@ def test_holm_by_hand():
 
 
 def test_rank_sum_of_separated_samples_is_exact():
-    # All of a below all of b, 3 and 3: exact two-sided p = 2 / C(6, 3) = 0.1.
-    rows = ranking.rank_sums({"a": [1, 2, 3], "b": [4, 5, 6], "c": [4, 5, math.inf]})
-    ab = next(r for r in rows if (r["a"], r["b"]) == ("a", "b"))
-    assert ab["p"] == pytest.approx(0.1) and ab["better"] == "a"
-    # a against c is as separated (+inf ranks last); b against c has a larger p: Holm
-    # multiplies the two smallest, 0.1 and 0.1, by 3 and 2, then takes the running maximum.
-    assert ab["p_holm"] == pytest.approx(0.3)
+    # All of the leader a below all of b, 3 and 3: exact two-sided p = 2 / C(6, 3) = 0.1;
+    # c's third run missed the target (+inf) and ranks last, as separated. Holm over the
+    # k - 1 = 2 comparisons: 0.1 times 2, then the running maximum.
+    rows = ranking.leader_tests({"a": ([1, 2, 3], [0] * 3), "b": ([4, 5, 6], [0] * 3),
+                                 "c": ([4, 5, math.inf], [0, 0, 1])}, "a")
+    assert [r["other"] for r in rows] == ["b", "c"]
+    assert [r["p"] for r in rows] == pytest.approx([0.1, 0.1])
+    assert [r["p_holm"] for r in rows] == pytest.approx([0.2, 0.2])
+    assert rows[0]["better"] == "a" and rows[0]["method"] == "exact"
 
 
-def test_scores_within_the_resolution_tie():
-    # Two converged methods a billionth of a decade apart are not ranked.
-    (row,) = ranking.rank_sums({"a": [-1.0, -1.0 + 1e-9, -1.0], "b": [-1.0 + 2e-9] * 3})
+def test_final_scores_of_failed_runs_within_the_resolution_tie():
+    # Two methods that both missed the target, a billionth of a decade apart, are not ranked.
+    (row,) = ranking.leader_tests({"a": ([math.inf] * 3, [-1.0, -1.0 + 1e-9, -1.0]),
+                                   "b": ([math.inf] * 3, [-1.0 + 2e-9] * 3)}, "a")
     assert row["p"] == 1.0 and row["better"] is None
-    (row,) = ranking.rank_sums({"a": [-1.0, -1.1, -1.2], "b": [-1.0 + 2e-5] * 3})
+    (row,) = ranking.leader_tests({"a": ([math.inf] * 3, [-1.0, -1.1, -1.2]),
+                                   "b": ([math.inf] * 3, [-1.0 + 2e-5] * 3)}, "a")
     assert row["p"] < 1 and row["better"] == "a"
 
 

@@ -1,5 +1,6 @@
-"""Ranks and tests: pairwise rank-sum tests with Holm's correction, Friedman's test across
-the instances of a suite and Nemenyi's critical difference of mean ranks.
+"""Ranks and tests: rank-sum tests of runtimes to a target, the leader against each other
+method with Holm's correction, Friedman's test with Iman and Davenport's F across the
+independent instances of a suite, and Nemenyi's critical difference of mean ranks.
 
 References
 ----------
@@ -7,6 +8,11 @@ Holm, "A simple sequentially rejective multiple test procedure", Scand. J. Stati
 65-70.
 Mann, Whitney, "On a test of whether one of two random variables is stochastically larger
 than the other", Ann. Math. Statist. 18 (1947) 50-60.
+Hansen, Auger, Brockhoff, Tusar, Tusar, "COCO: performance assessment", arXiv:1605.03560
+(2016), and cocopp's practice: rank-sum tests of runtimes to a target, unsuccessful runs
+ranked after the successful ones by their final value.
+Iman, Davenport, "Approximations of the critical region of the Friedman statistic", Comm.
+Statist. A 9 (1980) 571-595.
 Friedman, "The use of ranks to avoid the assumption of normality implicit in the analysis of
 variance", J. Amer. Statist. Assoc. 32 (1937) 675-701.
 Demsar, "Statistical comparisons of classifiers over multiple data sets", J. Mach. Learn.
@@ -15,8 +21,6 @@ Res. 7 (2006) 1-30, sections 3.2.2 (Friedman, Nemenyi) and 4 (critical-differenc
 from __future__ import annotations
 
 import math
-from itertools import combinations
-
 import numpy as np
 
 ALPHA = 0.05
@@ -36,26 +40,83 @@ def holm(pvalues) -> np.ndarray:
     return out
 
 
-def rank_sums(scores: dict[str, list[float]]) -> list[dict]:
-    """Two-sided Mann-Whitney rank-sum tests of every pair, Holm-adjusted over the pairs.
+def smallest_p(n1: int, n2: int) -> float:
+    """The smallest two-sided p-value the exact Mann-Whitney test can give samples of n1 and
+    n2 without ties: the two extreme orderings of C(n1 + n2, n1), 2 / C(n1 + n2, n1)."""
+    if n1 < 1 or n2 < 1:
+        return 1.0
+    return min(1.0, 2 / math.comb(n1 + n2, n1))
 
-    ``scores`` maps a label to its runs' final scores (lower is better; +inf for a run
-    without one, which ranks last), compared to RESOLUTION. Pairs with identical samples
-    get p = 1 (ours: scipy cannot rank two constant, equal samples). Each row: ``a``, ``b``, ``p``, ``p_holm``,
-    ``better`` (the label with the lower median, or None if the medians tie).
+
+def testable(n1: int, n2: int, m: int, alpha: float = ALPHA) -> bool:
+    """Whether samples of n1 and n2 can reach Holm's first rejection over m comparisons,
+    smallest_p <= alpha / m.
+
+    Ours: a comparison that cannot pass the first threshold is called not testable, though
+    after other rejections it would face a looser one; in a cell every method has the same
+    number of runs, so then no comparison can pass the first one either.
+    """
+    return smallest_p(n1, n2) <= alpha / m
+
+
+def runtime_ranks(runtimes, finals) -> np.ndarray:
+    """Joint ranks (1 best, ties averaged) of runs by runtime to a target, COCO's order:
+    every run that reached the target before every run that did not, those by final score.
+
+    Parameters
+    ----------
+    runtimes : array_like
+        Evaluations to the target, +inf for a run that never reached it.
+    finals : array_like
+        Final scores, lower better (+inf for none); compared to RESOLUTION.
+    """
+    from scipy.stats import rankdata
+    t, f = np.asarray(runtimes, float), _finite(finals)
+    ok = np.isfinite(t)
+    # Success first; a failed run's runtime is +inf, its final value orders it.
+    keys = list(zip(np.where(ok, 0.0, 1.0), np.where(ok, t, f)))
+    distinct = sorted(set(keys))
+    return rankdata([distinct.index(k) for k in keys])
+
+
+def leader_tests(runs: dict[str, tuple], leader: str, alpha: float = ALPHA) -> list[dict]:
+    """Two-sided Mann-Whitney tests of the leader's runtimes against each other method's,
+    Holm-adjusted over those k - 1 comparisons.
+
+    ``runs`` maps a label to (runtimes to the target, final scores) of its runs. Both samples
+    are ranked together by :func:`runtime_ranks`. scipy's ``mannwhitneyu`` with
+    ``method="exact"`` where the joint ranks have no ties and n1 + n2 <= 40, else
+    ``"asymptotic"`` (normal, tie and continuity corrected); ours: the bound 40 keeps the
+    exact distribution cheap. Identical rankings (all tied) get p = 1. Each row: ``other``,
+    ``n`` (its runs and the leader's), ``p``, ``p_holm``, ``method``, ``testable`` (see
+    :func:`testable`), ``better`` (the label with the lower mean rank, None if equal).
     """
     from scipy.stats import mannwhitneyu
+    others = [o for o in sorted(runs) if o != leader]
+    lt, lf = runs[leader]
     rows = []
-    for a, b in combinations(sorted(scores), 2):
-        x, y = _finite(scores[a]), _finite(scores[b])
-        same = np.array_equal(np.sort(x), np.sort(y)) or np.ptp(np.r_[x, y]) == 0
-        p = 1.0 if same else float(mannwhitneyu(x, y, alternative="two-sided").pvalue)
-        ma, mb = np.median(x), np.median(y)
-        rows.append({"a": a, "b": b, "p": p,
-                     "better": None if ma == mb else (a if ma < mb else b)})
+    for o in others:
+        t, f = runs[o]
+        n1, n2 = len(lt), len(t)
+        r = runtime_ranks(np.r_[lt, t], np.r_[lf, f])
+        x, y = r[:n1], r[n1:]
+        ties = len(np.unique(r)) < len(r)
+        method = "exact" if not ties and n1 + n2 <= 40 else "asymptotic"
+        p = 1.0 if np.ptp(r) == 0 else float(
+            mannwhitneyu(x, y, alternative="two-sided", method=method).pvalue)
+        rows.append({"other": o, "n": (n1, n2), "p": p, "method": method,
+                     "testable": testable(n1, n2, len(others), alpha),
+                     "better": None if x.mean() == y.mean() else
+                     (leader if x.mean() < y.mean() else o)})
     for row, q in zip(rows, holm([r["p"] for r in rows])):
         row["p_holm"] = float(q)
     return rows
+
+
+def not_testable(n: tuple) -> str:
+    """``not testable with 5 runs`` (or ``with 5 and 3 runs``)."""
+    n1, n2 = n
+    return f"not testable with {n1} runs" if n1 == n2 else f"not testable with {n1} and {n2} runs"
 
 
 def _finite(values) -> np.ndarray:
@@ -66,30 +127,54 @@ def _finite(values) -> np.ndarray:
     return np.round(np.where(np.isfinite(v), v, top) / RESOLUTION) * RESOLUTION
 
 
+def block_ranks(table) -> np.ndarray:
+    """Ranks within each row of ``table`` (1 best, ties averaged), values compared to
+    RESOLUTION."""
+    from scipy.stats import rankdata
+    v = np.atleast_2d(np.asarray(table, float))
+    return rankdata(_finite(v.ravel()).reshape(v.shape), axis=1)
+
+
 def friedman(table: np.ndarray) -> dict:
-    """Friedman's test and mean ranks of k methods over B blocks (instances).
+    """Friedman's test, Iman and Davenport's F and mean ranks of k methods over B blocks.
 
     Parameters
     ----------
     table : ndarray, shape (B, k)
-        A value per block and method, lower better; compared to RESOLUTION.
+        A value per block and method, lower better; compared to RESOLUTION. The blocks must
+        be independent (Demsar 2006, section 3.2.2).
 
     Returns
     -------
     dict
         ``ranks`` (mean rank per method, 1 best, ties averaged), ``statistic`` and ``p``
-        (scipy's chi-square form; NaN with fewer than 3 methods or 2 blocks), ``cd`` (the
+        (scipy's chi-square form), ``F`` and ``p_F`` (Iman and Davenport 1980:
+        F = (B - 1) chi2 / (B (k - 1) - chi2) on k - 1 and (k - 1)(B - 1) degrees of
+        freedom; the test of record), NaN with fewer than 3 methods or 2 blocks, ``cd`` (the
         Nemenyi critical difference at ALPHA).
     """
-    from scipy.stats import friedmanchisquare, rankdata
+    from scipy.stats import f as fisher, friedmanchisquare
     B, k = table.shape
     v = _finite(table.ravel()).reshape(B, k)
-    ranks = rankdata(v, axis=1).mean(axis=0)
-    statistic = p = math.nan
+    ranks = block_ranks(table).mean(axis=0)
+    statistic = p = F = p_F = math.nan
     if k >= 3 and B >= 2 and np.ptp(v, axis=1).any():
         res = friedmanchisquare(*v.T)
         statistic, p = float(res.statistic), float(res.pvalue)
-    return {"ranks": ranks, "statistic": statistic, "p": p, "cd": nemenyi_cd(k, B)}
+        # chi2 = B (k - 1) when every block ranks the methods alike: F is infinite.
+        gap = B * (k - 1) - statistic
+        F = (B - 1) * statistic / gap if gap > 0 else math.inf
+        p_F = float(fisher.sf(F, k - 1, (k - 1) * (B - 1))) if gap > 0 else 0.0
+    return {"ranks": ranks, "statistic": statistic, "p": p, "F": F, "p_F": p_F,
+            "cd": nemenyi_cd(k, B)}
+
+
+def separated(ranks, cd: float) -> list[tuple[int, int]]:
+    """Index pairs (i, j) of methods whose mean ranks differ by at least the critical
+    difference (Demsar 2006, section 3.2.2)."""
+    r = np.asarray(ranks, float)
+    return [(i, j) for i in range(len(r)) for j in range(i + 1, len(r))
+            if abs(r[i] - r[j]) >= cd]
 
 
 def nemenyi_cd(k: int, B: int, alpha: float = ALPHA) -> float:

@@ -4,8 +4,12 @@ and how sure?", aRT tables per cell on both cost axes, ranks and tests, profiles
 Ours: the method recommended for a cell is the one with the lowest aRT (evaluations) to the
 tightest distance of DISTANCES that any optimizer reached there; how sure is said by the
 share of its runs that reached it (Clopper-Pearson), the spread of its restarted runtimes,
-and the rank-sum test of its final scores against the runner-up's, Holm-adjusted over every
-pair of the cell.
+and rank-sum tests of runtimes to that target, the leader against each other optimizer of
+the cell (COCO's practice; :func:`ranking.leader_tests`), Holm-adjusted over those k - 1.
+
+Ours: Friedman's blocks are the independent problem instances (problem or variant, and
+instance); the cells of one instance at different N or budgets are one block, the
+optimizers' ranks by median final score averaged over those cells.
 """
 from __future__ import annotations
 
@@ -14,7 +18,7 @@ import math
 import numpy as np
 
 from . import ert, ranking, suite_figures
-from .cells import AXES, by_cell, name
+from .cells import AXES, best_scores, by_cell, cost_to, instance, name
 from .runtimes import DISTANCES, score_of
 from .tables import decades, markdown, num
 from .uncertainty import LEVEL, share_text
@@ -43,19 +47,21 @@ def section(records: list[dict], traces: dict, directory, title: str,
     ``paths`` (figures written to ``directory/figures``, none unless ``draw``)."""
     arts = {axis: ert.table(records, traces, DISTANCES, axis) for axis in AXES}
     cells = by_cell(records)
-    tests = {key: ranking.rank_sums({o: [score_of(r) for r in runs]
-                                     for o, runs in optimizers.items()})
+    best = best_scores(records)
+    leaders = {key: _leaders([r for r in arts["evaluations"] if r["cell"] == key])
+               for key in cells}
+    tests = {key: _tests(optimizers, traces, best, *leaders[key])
              for key, optimizers in cells.items()}
     body = [_intro(records)]
     for key, optimizers in cells.items():
-        body.append(_cell(key, optimizers, arts, tests[key]))
+        body.append(_cell(key, optimizers, arts, leaders[key], tests[key]))
     friedman_text, friedman = _friedman(cells)
     body.append(friedman_text)
     paths = []
     if draw and records:
         paths, links = _figures(records, traces, arts, friedman, directory, title)
         body.append("### Figures of record\n\n" + "\n\n".join(links))
-    return {"top": _top(cells, arts["evaluations"], tests), "body": "\n\n".join(body),
+    return {"top": _top(cells, leaders, tests), "body": "\n\n".join(body),
             "paths": paths}
 
 
@@ -69,27 +75,52 @@ def _leaders(rows: list[dict]) -> tuple[float, list[dict]]:
     return math.nan, []
 
 
-def _pair(tests: list[dict], a: str, b: str) -> dict:
-    return next(t for t in tests if {t["a"], t["b"]} == {a, b})
+def _tests(optimizers: dict, traces: dict, best: dict, d: float,
+           ranked: list[dict]) -> list[dict]:
+    """The leader's runtimes to the cell's target against each other optimizer's; none if no
+    optimizer reached a target."""
+    if not ranked:
+        return []
+    runs = next(iter(optimizers.values()))
+    target = best[instance(runs[0])] + d
+    samples = {o: ([cost_to(r, traces.get(r["run_id"]), target, "evaluations")[0]
+                    for r in rs], [score_of(r) for r in rs]) for o, rs in optimizers.items()}
+    return ranking.leader_tests(samples, ranked[0]["optimizer"])
 
 
-def _top(cells: dict, rows: list[dict], tests: dict) -> str:
+def p_text(test: dict | None) -> str:
+    """A Holm-adjusted p, '*' at 5 %, or why there is none."""
+    if test is None:
+        return "-"
+    if not test["testable"]:
+        return ranking.not_testable(test["n"])
+    p = test["p_holm"]
+    return f"{p:.2g}" + (" *" if p <= ranking.ALPHA else "")
+
+
+def _against(tests: list[dict], other: str) -> dict | None:
+    return next((t for t in tests if t["other"] == other), None)
+
+
+def _top(cells: dict, leaders: dict, tests: dict) -> str:
     lines = ["## Which method, and how sure", "",
              "Per problem and N: the optimizer with the lowest aRT (expected evaluations with "
              "restarts) to the tightest target any optimizer reached; 'reached' with its "
              f"{LEVEL:.0%} Clopper-Pearson interval; spread: 10-90 % of simulated restarted "
-             "runtimes; p: two-sided rank-sum test of final scores against the runner-up, "
-             "Holm-adjusted over every pair of optimizers of that problem and N.", ""]
+             "runtimes; p: two-sided rank-sum test of runtimes to that target (runs that "
+             "missed it ranked after, by final score) against the runner-up, Holm-adjusted "
+             "over the comparisons of the leader with each other optimizer of that problem "
+             "and N.", ""]
     table = []
     for key, optimizers in cells.items():
-        d, ranked = _leaders([r for r in rows if r["cell"] == key])
+        d, ranked = leaders[key]
         if not ranked:
             table.append([name(key), "(no optimizer reached any target)"] + [""] * 6)
             continue
         a = ranked[0]
         nxt = ranked[1] if len(ranked) > 1 else None
         runs = optimizers[a["optimizer"]]
-        p = _pair(tests[key], a["optimizer"], nxt["optimizer"])["p_holm"] if nxt else math.nan
+        test = _against(tests[key], nxt["optimizer"]) if nxt else None
         table.append([name(key), f"**{a['optimizer']}**", f"{d:g}",
                       f"{cost(a['art'], 'evaluations')} ({cost(a['p10'], 'evaluations')}-"
                       f"{cost(a['p90'], 'evaluations')})",
@@ -97,13 +128,15 @@ def _top(cells: dict, rows: list[dict], tests: dict) -> str:
                       "-" if nxt is None else f"{nxt['optimizer']}: "
                       f"{cost(nxt['art'], 'evaluations')}, "
                       f"{nxt['successes']}/{nxt['runs']}",
-                      "-" if nxt is None else f"{p:.2g}" + (" *" if p <= ranking.ALPHA else "")])
+                      p_text(test)])
     lines.append(markdown(["problem, N", "use", "target [decades]", "aRT (10-90 %)",
                            "reached (95 % CI)", "distinct runs", "runner-up: aRT, reached",
                            "p (Holm)"], table))
     Ns = sorted({k[2] for k in cells})
-    lines += ["", "'*': the final scores differ at 5 % after Holm's correction; without it the "
-              "two are not told apart by their final scores, only by their cost. 'distinct "
+    lines += ["", "'*': the runtimes differ at 5 % after Holm's correction; without it the "
+              "two are not told apart. 'not testable with n runs': with n runs a side the "
+              "smallest p the exact test can give, 2 / C(2n, n), is above the 5 % / (k - 1) "
+              "that Holm's correction asks of the first rejection, whatever the data. 'distinct "
               "runs': runs that differ in evaluations, final score or lambdas; from a fixed "
               "start a deterministic method repeats one run for every seed, and the interval "
               "then speaks of seeds that changed nothing. This store has runs for N = "
@@ -128,39 +161,55 @@ def _intro(records: list[dict]) -> str:
         "one reaches the target (seed fixed). Targets: best known score of the problem and N "
         f"+ {', '.join(f'{d:g}' for d in DISTANCES)} decades. 'reached': runs that got there, "
         f"with the {LEVEL:.0%} Clopper-Pearson interval. Rank-sum: two-sided Mann-Whitney "
-        "test of final scores against the best median, Holm-adjusted over every pair of the "
-        "cell; '*' marks p <= 0.05. CPU seconds: each run's evaluations at its own CPU "
+        "test of runtimes (evaluations) to the cell's tightest reached target, runs that "
+        "missed it ranked after every run that reached it and among themselves by final "
+        "score (COCO's practice), the leader (lowest aRT there) against each other "
+        "optimizer, Holm-adjusted over those comparisons; '*' marks p <= 0.05; 'not "
+        "testable with n runs' where n runs a side cannot reach Holm's first threshold. "
+        "CPU seconds: each run's evaluations at its own CPU "
         "seconds per evaluation."])
 
 
-def _cell(key: tuple, optimizers: dict, arts: dict, tests: list[dict]) -> str:
+def _cell(key: tuple, optimizers: dict, arts: dict, leader: tuple, tests: list[dict]) -> str:
     rows = {axis: {(r["optimizer"], r["distance"]): r for r in arts[axis] if r["cell"] == key}
             for axis in AXES}
     medians = {o: float(np.median([score_of(r) for r in runs])) for o, runs in optimizers.items()}
-    leader = min(medians, key=lambda o: (medians[o], o))
+    d, ranked = leader
+    best = ranked[0]["optimizer"] if ranked else None
     tight = min(DISTANCES)
     order = sorted(optimizers, key=lambda o: (rows["evaluations"][(o, tight)]["art"],
                                               medians[o], o))
     header = ["optimizer", "runs", "median final"] + \
              [f"aRT to {d:g} (10-90 %)" for d in DISTANCES] + \
-             [f"reached {d:g}" for d in DISTANCES] + ["rank-sum p vs best median (Holm)"]
+             [f"reached {d:g}" for d in DISTANCES] + ["rank-sum p vs leader (Holm)"]
     body = []
     for o in order:
         r = rows["evaluations"]
-        p = "best median" if o == leader else _pair(tests, o, leader)["p_holm"]
         body.append([o, len(optimizers[o]), decades(medians[o])]
                     + [_art(r[(o, d)], "evaluations") for d in DISTANCES]
                     + [share_text(r[(o, d)]["successes"], r[(o, d)]["runs"]) for d in DISTANCES]
-                    + [p if isinstance(p, str) else f"{p:.2g}" + (" *" if p <= 0.05 else "")])
+                    + ["leader" if o == best else p_text(_against(tests, o))])
     cpu = [[o] + [_art(rows["cpu_seconds"][(o, d)], "cpu_seconds") for d in DISTANCES]
            for o in order]
-    significant = sum(t["p_holm"] <= ranking.ALPHA for t in tests)
     return "\n\n".join([
-        f"### {name(key)}: aRT in evaluations", markdown(header, body),
-        f"{significant} of {len(tests)} pairs of optimizers differ in final score at 5 % "
-        "after Holm's correction.",
+        f"### {name(key)}: aRT in evaluations", markdown(header, body), _verdict(best, d, tests),
         f"### {name(key)}: aRT in CPU seconds",
         markdown(["optimizer"] + [f"aRT to {d:g} (10-90 %)" for d in DISTANCES], cpu)])
+
+
+def _verdict(leader: str | None, d: float, tests: list[dict]) -> str:
+    """One sentence on the leader's comparisons."""
+    if leader is None:
+        return "No optimizer reached a target: no leader to test."
+    if not tests:
+        return f"{leader} is the only optimizer of this cell: nothing to test."
+    if not any(t["testable"] for t in tests):
+        return (f"{ranking.not_testable(tests[0]['n']).capitalize()}: the smallest p of the "
+                f"exact rank-sum test, {ranking.smallest_p(*tests[0]['n']):.2g}, is above 5 % / {len(tests)} "
+                "that Holm's correction asks of the first rejection.")
+    significant = sum(t["testable"] and t["p_holm"] <= ranking.ALPHA for t in tests)
+    return (f"{significant} of the {len(tests)} other optimizers differ from the leader, "
+            f"{leader}, in runtime to {d:g} decades at 5 % after Holm's correction.")
 
 
 def _art(row: dict, axis: str) -> str:
@@ -169,26 +218,52 @@ def _art(row: dict, axis: str) -> str:
     return f"{cost(row['art'], axis)} ({cost(row['p10'], axis)}-{cost(row['p90'], axis)})"
 
 
+def blocks(cells: dict, common: list[str]) -> dict[tuple, np.ndarray]:
+    """The optimizers' ranks per independent instance (problem, instance): by median final
+    score in each of its cells, averaged over the cells (its N and budgets)."""
+    out: dict = {}
+    for key, optimizers in cells.items():
+        medians = [np.median([score_of(r) for r in optimizers[o]]) for o in common]
+        out.setdefault(key[:2], []).append(ranking.block_ranks([medians])[0])
+    return {k: np.mean(v, axis=0) for k, v in out.items()}
+
+
 def _friedman(cells: dict) -> tuple[str, dict | None]:
-    """Friedman's test over the cells (blocks), on each optimizer's median final score."""
+    """Friedman's test over the independent instances (blocks), Iman and Davenport's F, and
+    Nemenyi's critical difference; a verdict only where F rejects and the difference
+    separates a pair (Demsar 2006, section 3.2.2)."""
     common = sorted(set.intersection(*(set(o) for o in cells.values()))) if cells else []
-    head = "### Ranks across the cells (Friedman, Nemenyi)"
-    if len(cells) < 2 or len(common) < 3:
-        return (f"{head}\n\nNot computed: it needs at least 2 cells (problem, N, budget) and "
-                f"3 optimizers run on all of them; this store has {len(cells)} cells and "
-                f"{len(common)} such optimizers."), None
-    table = np.array([[np.median([score_of(r) for r in optimizers[o]]) for o in common]
-                      for optimizers in cells.values()])
-    res = ranking.friedman(table)
-    order = np.argsort(res["ranks"])
-    rows = [[common[j], f"{res['ranks'][j]:.2f}"] for j in order]
-    text = (f"{head}\n\nBlocks: {len(cells)} cells ({', '.join(name(k) for k in cells)}), each "
-            f"optimizer's median final score. Friedman chi2 = {num(res['statistic'])}, "
-            f"p = {num(res['p'], 2)}; Nemenyi critical difference of mean ranks at 5 %: "
-            f"{res['cd']:.2f} ({len(common)} optimizers, {len(cells)} blocks): two optimizers "
-            "whose mean ranks differ by less are not told apart.\n\n"
-            + markdown(["optimizer", "mean rank"], rows))
-    return text, {**res, "names": common, "blocks": len(cells)}
+    head = "### Ranks across the instances (Friedman, Nemenyi)"
+    ranks = blocks(cells, common)
+    if len(ranks) < 2 or len(common) < 3:
+        return (f"{head}\n\nNot computed: it needs at least 2 independent problem instances "
+                "(the N and budgets of one instance are one block) and 3 optimizers run on "
+                f"all of them; this store has {len(ranks)} such instance(s) in {len(cells)} "
+                f"cells and {len(common)} such optimizers."), None
+    res = ranking.friedman(np.array(list(ranks.values())))
+    B, cd = len(ranks), res["cd"]
+    pairs = ranking.separated(res["ranks"], cd)
+    where = ", ".join(p + ("" if i is None else f" #{i}") for p, i in ranks)
+    text = (f"{head}\n\nBlocks: {B} instances ({where}), "
+            "each optimizer's rank by median final score averaged over the instance's cells. "
+            f"Friedman chi2 = {num(res['statistic'])}; Iman-Davenport F = {num(res['F'])}, "
+            f"p = {num(res['p_F'], 2)}; Nemenyi critical difference of mean ranks at 5 %: "
+            f"{cd:.2f} ({len(common)} optimizers, {B} blocks).")
+    gaps = np.ptp(res["ranks"])
+    if not res["p_F"] <= ranking.ALPHA:
+        text += (f"\n\nIman-Davenport's test does not reject equal ranks at 5 % over these {B} "
+                 "instances: no ranking of the optimizers is claimed.")
+    elif not pairs:
+        text += (f"\n\nThe critical difference ({cd:.2f}) exceeds every gap in mean ranks "
+                 f"(largest {gaps:.2f}): no pair of optimizers is told apart over these {B} "
+                 "instances.")
+    else:
+        order = np.argsort(res["ranks"])
+        text += ("\n\nTold apart (mean ranks differ by at least the critical difference): "
+                 + ", ".join(f"{common[i]} / {common[j]}" for i, j in pairs) + ".\n\n"
+                 + markdown(["optimizer", "mean rank"],
+                            [[common[j], f"{res['ranks'][j]:.2f}"] for j in order]))
+    return text, {**res, "names": common, "blocks": B}
 
 
 def _figures(records, traces, arts, friedman, directory, title) -> tuple[list, list]:
