@@ -33,6 +33,11 @@ def test_the_leader_is_compared_with_each_other_method_only():
     # 5 against 5 over 19 comparisons cannot reach 0.05 / 19, however far apart.
     assert not any(r["testable"] for r in rows)
     assert {statistics.p_text(r) for r in rows} == {"not testable with 5 runs"}
+    assert ranking.not_testable((1, 1)) == "not testable with 1 run"
+    # 10 against 10 with one comparison can: the exact p of separated samples is printed.
+    (row,) = ranking.leader_tests({"a": (np.arange(10), [0.0] * 10),
+                                   "b": (np.arange(10) + 10, [0.0] * 10)}, "a")
+    assert row["testable"] and statistics.p_text(row) == "1.1e-05 *"
 
 
 def test_failed_runs_rank_after_successes_by_final_score():

@@ -114,9 +114,11 @@ def leader_tests(runs: dict[str, tuple], leader: str, alpha: float = ALPHA) -> l
 
 
 def not_testable(n: tuple) -> str:
-    """``not testable with 5 runs`` (or ``with 5 and 3 runs``)."""
+    """``not testable with 5 runs`` (``with 1 run``, ``with 5 and 3 runs``)."""
     n1, n2 = n
-    return f"not testable with {n1} runs" if n1 == n2 else f"not testable with {n1} and {n2} runs"
+    if n1 != n2:
+        return f"not testable with {n1} and {n2} runs"
+    return f"not testable with {n1} run" + ("" if n1 == 1 else "s")
 
 
 def _finite(values) -> np.ndarray:
