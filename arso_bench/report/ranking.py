@@ -88,7 +88,7 @@ def leader_tests(runs: dict[str, tuple], leader: str, alpha: float = ALPHA) -> l
     ``method="exact"`` where the joint ranks have no ties and n1 + n2 <= 40, else
     ``"asymptotic"`` (normal, tie and continuity corrected); ours: the bound 40 keeps the
     exact distribution cheap. Identical rankings (all tied) get p = 1. Each row: ``other``,
-    ``n`` (its runs and the leader's), ``p``, ``p_holm``, ``method``, ``testable`` (see
+    ``n`` (the leader's runs and its), ``p``, ``p_holm``, ``method``, ``testable`` (see
     :func:`testable`), ``better`` (the label with the lower mean rank, None if equal).
     """
     from scipy.stats import mannwhitneyu
