@@ -204,8 +204,9 @@ def _verdict(leader: str | None, d: float, tests: list[dict]) -> str:
     if not tests:
         return f"{leader} is the only optimizer of this cell: nothing to test."
     if not any(t["testable"] for t in tests):
-        return (f"{ranking.not_testable(tests[0]['n']).capitalize()}: the smallest p of the "
-                f"exact rank-sum test, {ranking.smallest_p(*tests[0]['n']):.2g}, is above 5 % / {len(tests)} "
+        n = tests[0]["n"]
+        return (f"{ranking.not_testable(n).capitalize()}: the smallest p of the exact "
+                f"rank-sum test, {ranking.smallest_p(*n):.2g}, is above 5 % / {len(tests)} "
                 "that Holm's correction asks of the first rejection.")
     significant = sum(t["testable"] and t["p_holm"] <= ranking.ALPHA for t in tests)
     return (f"{significant} of the {len(tests)} other optimizers differ from the leader, "
