@@ -2,7 +2,6 @@
 from __future__ import annotations
 
 import json
-import os
 import tempfile
 import time
 
@@ -11,6 +10,7 @@ import numpy as np
 from ..engine.naive import naive_J
 from ..engine.simulation import grid, performance_index
 from ..harness.costs import timed_us
+from ..harness.executors import environment
 from ..registry import get_problem, list_optimizers
 from ..api import optimize
 from ..operators import adams_bashforth
@@ -50,23 +50,15 @@ def cache_seconds(problem) -> tuple[float, float]:
     args = (g.x0, g.U, problem.T, g.ref, g.lo, g.hi)
     lam = np.array([1.0])
     key = grid(problem).kernels.key
-    saved = {k: os.environ.get(k) for k in ("ARSO_BENCH_CACHE_DIR", "ARSO_BENCH_CACHE")}
     seconds = []
-    with tempfile.TemporaryDirectory() as folder:
-        os.environ.update(ARSO_BENCH_CACHE_DIR=folder, ARSO_BENCH_CACHE="1")
-        try:
-            for _ in range(2):
-                t0 = time.perf_counter()
-                k = compiled.load(problem.rhs, problem.n, key)
-                k["J"](lam, *args)
-                k["J_batch"](lam[None], *args)
-                seconds.append(time.perf_counter() - t0)
-        finally:
-            for name, value in saved.items():
-                if value is None:
-                    os.environ.pop(name, None)
-                else:
-                    os.environ[name] = value
+    with tempfile.TemporaryDirectory() as folder, \
+            environment({"ARSO_BENCH_CACHE_DIR": folder, "ARSO_BENCH_CACHE": "1"}):
+        for _ in range(2):
+            t0 = time.perf_counter()
+            k = compiled.load(problem.rhs, problem.n, key)
+            k["J"](lam, *args)
+            k["J_batch"](lam[None], *args)
+            seconds.append(time.perf_counter() - t0)
     return seconds[0], seconds[1]
 
 

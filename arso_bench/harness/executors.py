@@ -108,7 +108,7 @@ def _start_worker():
 
 
 @contextlib.contextmanager
-def _environment(variables: dict[str, str]):
+def environment(variables: dict[str, str]):
     """``os.environ`` with ``variables`` set, restored afterwards."""
     saved = {name: os.environ.get(name) for name in variables}
     os.environ.update(variables)
@@ -152,7 +152,7 @@ class LocalExecutor:
         # arso_bench there (a source checkout) would be imported by every worker instead of
         # the package this process runs.
         path = os.pathsep.join(entry or os.getcwd() for entry in sys.path)
-        with _environment({WARM_VARIABLE: ",".join(problems), "PYTHONPATH": path,
+        with environment({WARM_VARIABLE: ",".join(problems), "PYTHONPATH": path,
                            "PYTHONSAFEPATH": "1"}):
             forkserver.ensure_running()
         self._pool: ProcessPoolExecutor | None = None
