@@ -118,6 +118,7 @@ def kill_a_busy_worker(client, pids, killed):
 
 
 @pytest.mark.slow
+@pytest.mark.alone
 def test_dask_worker_killed_mid_sweep_loses_no_run(local_store, tmp_path):
     cluster = LocalCluster(n_workers=2, threads_per_worker=1, processes=True, host="127.0.0.1",
                            dashboard_address=None, silence_logs=logging.CRITICAL)
