@@ -11,7 +11,7 @@ from collections import Counter
 
 from ..harness.store import Store
 from ..harness.sweep import store_facts
-from . import dominance, figures, protocol, statistics, tables
+from . import dominance, easel, figures, protocol, statistics, tables
 from .cells import best_scores
 from .families import families_table
 from .runtimes import DISTANCES, ECDF_DISTANCES, as_arrays, label, summary
@@ -28,8 +28,9 @@ def slug(problem: str) -> str:
     return problem.replace(":", "-")
 
 
-def build(directory) -> dict:
-    """Write the report of the store in ``directory``.
+def build(directory, jobs: int | None = None) -> dict:
+    """Write the report of the store in ``directory``, its figures drawn by ``jobs``
+    processes (:func:`arso_bench.report.easel.draw`; default: one per core).
 
     Returns
     -------
@@ -53,33 +54,40 @@ def build(directory) -> dict:
     store.write_text("summary.csv", tables.summary_csv(rows))
     (directory / "figures").mkdir(exist_ok=True)
     record = statistics.section(records, traces, directory, suite_title(problems))
-    paths += record["paths"]
+    pending = record["pending"]
     parts = [_header(store, records), record["top"], protocol.section(records)]
     for problem in problems:
         runs = [r for r in records if r["problem"] == problem]
         f = facts.get(problem)
         parts.append(_section(problem, runs, [r for r in rows if r["problem"] == problem], f))
         title = problem if f is None else f"{f['name']} ({f['variant']})"
-        drawn = {"convergence": lambda p: figures.convergence(runs, traces, title, p),
-                 "scaling": lambda p: figures.scaling(runs, traces, title, p),
-                 "ecdf": lambda p: figures.ecdf(runs, traces, title, p)}
-        if f is not None:
-            drawn["fig4"] = lambda p: figures.fig4(runs, f, title, p)
-            if any(r["N"] == 2 for r in runs):
-                drawn["landscape-N2"] = lambda p: figures.landscape(runs, f, title, p)
+        drawn = _figures(runs, traces, f, title)
         links = []
         for name, caption in FIGURES:
             if name in drawn:
                 path = directory / "figures" / f"{slug(problem)}-{name}.png"
-                drawn[name](path)
-                paths.append(path)
+                pending.append((drawn[name], path))
                 links.append(f"![{caption}](figures/{path.name})\n\n*{caption} "
                              f"({len(runs)} runs)*")
         parts.append("### Figures\n\n" + "\n\n".join(links))
     parts += [record["body"], dominance.section(records), _endings(records), _errors(records)]
     text = "\n\n".join(p for p in parts if p) + "\n"
+    paths += easel.draw(pending, jobs)
     store.write_text("report.md", text)
     return {"rows": rows, "markdown": text, "paths": paths}
+
+
+def _figures(runs: list[dict], traces: dict, f: dict | None, title: str) -> dict:
+    """The figures of one problem, by name: each a function of the path to draw to (drawn
+    later, see :mod:`.easel`)."""
+    drawn = {"convergence": lambda p: figures.convergence(runs, traces, title, p),
+             "scaling": lambda p: figures.scaling(runs, traces, title, p),
+             "ecdf": lambda p: figures.ecdf(runs, traces, title, p)}
+    if f is not None:
+        drawn["fig4"] = lambda p: figures.fig4(runs, f, title, p)
+        if any(r["N"] == 2 for r in runs):
+            drawn["landscape-N2"] = lambda p: figures.landscape(runs, f, title, p)
+    return drawn
 
 
 def suite_title(problems: list[str]) -> str:

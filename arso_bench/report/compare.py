@@ -11,7 +11,7 @@ import os
 from pathlib import Path
 
 from ..harness.store import Store, StoreError
-from . import statistics
+from . import easel, statistics
 from .build import suite_title
 from .cells import cell, name
 from .runtimes import as_arrays
@@ -70,6 +70,7 @@ def compare(directories, out, mixed: bool = False, draw: bool = True) -> dict:
         raise StoreError(f"cannot create {out}: {exc.strerror}") from None
     record = statistics.section(records, traces, out,
                                 suite_title(sorted({r["problem"] for r in records})), draw)
+    easel.draw(record["pending"])
     head = [f"# arso-bench comparison: {', '.join(names(directories))}", ""]
     for k, (tag, d) in enumerate(zip(names(directories), directories)):
         n = sum(r["run_id"].startswith(f"{k}:") for r in records)

@@ -17,7 +17,6 @@ from collections import defaultdict
 
 import numpy as np
 
-from ..scoring import dominates
 
 DISTANCES = (1.0, 0.1, 0.01)
 # Targets of the runtime ECDF: ten log-spaced distances from 1 to 0.001 decades.
@@ -92,10 +91,16 @@ def curve(trace: dict | None, grid: np.ndarray) -> np.ndarray:
 
 
 def front(records: list[dict]) -> set[str]:
-    """Run ids whose final J no other run of the list dominates."""
-    finite = [(r["run_id"], np.array(r["J"], float)) for r in records
-              if r["J"] is not None and None not in r["J"]]
-    return {i for i, J in finite if not any(dominates(K, J) for _, K in finite)}
+    """Run ids whose final J no other run of the list dominates (the paper's rule,
+    :func:`arso_bench.scoring.dominates`, over every pair at once)."""
+    finite = [r for r in records if r["J"] is not None and None not in r["J"]]
+    if not finite:
+        return set()
+    J = np.array([r["J"] for r in finite], float)
+    ok = np.isfinite(J).all(axis=1)  # an aborted J dominates nothing
+    K, L = J[:, None, :], J[None, :, :]  # K[a] dominates L[b]
+    dominated = (ok[:, None] & (K <= L).all(axis=2) & (K < L).any(axis=2)).any(axis=0)
+    return {r["run_id"] for r, d in zip(finite, dominated) if not d}
 
 
 def quartiles(values) -> tuple[float, float, float]:

@@ -44,8 +44,9 @@ def cost(value: float, axis: str) -> str:
 
 def section(records: list[dict], traces: dict, directory, title: str,
             draw: bool = True) -> dict:
-    """``top`` (the recommendation, for the head of report.md), ``body`` (the tables) and
-    ``paths`` (figures written to ``directory/figures``, none unless ``draw``)."""
+    """``top`` (the recommendation, for the head of report.md), ``body`` (the tables),
+    ``paths`` (the figures' files in ``directory/figures``) and ``pending`` (the figures
+    still to draw, as :func:`arso_bench.report.easel.draw` takes them); none unless ``draw``."""
     arts = {axis: ert.table(records, traces, DISTANCES, axis) for axis in AXES}
     cells = by_cell(records)
     best = best_scores(records)
@@ -58,14 +59,14 @@ def section(records: list[dict], traces: dict, directory, title: str,
         body.append(_cell(key, optimizers, arts, leaders[key], tests[key]))
     friedman_text, friedman = _friedman(cells)
     body.append(friedman_text)
-    paths = []
+    pending, links = [], []
     if draw and records:
-        paths, links = _figures(records, traces, arts, friedman, directory, title)
+        pending, links = _figures(records, traces, arts, friedman, directory, title)
         body.append("### Figures of record\n\n" + "\n\n".join(links))
     measured = {key: _leaders([r for r in arts["measured"] if r["cell"] == key])
                 for key in cells}
     return {"top": _top(cells, leaders, tests, measured), "body": "\n\n".join(body),
-            "paths": paths}
+            "paths": [path for _, path in pending], "pending": pending}
 
 
 def _leaders(rows: list[dict]) -> tuple[float, list[dict]]:
@@ -330,6 +331,7 @@ def _friedman(cells: dict) -> tuple[str, dict | None]:
 
 
 def _figures(records, traces, arts, friedman, directory, title) -> tuple[list, list]:
+    """The figures of record, to draw, and their links in report.md."""
     drawn = {
         "art-evaluations": lambda p: suite_figures.art_scaling(arts["evaluations"], DISTANCES,
                                                                title, p),
@@ -346,14 +348,13 @@ def _figures(records, traces, arts, friedman, directory, title) -> tuple[list, l
     if friedman is not None:
         drawn["critical-difference"] = lambda p: suite_figures.critical_difference(
             friedman["names"], friedman["ranks"], friedman["cd"], friedman["blocks"], title, p)
-    paths, links = [], []
+    pending, links = [], []
     if not arts["evaluations"]:  # no target set (every start meets them): no aRT figures
         del drawn["art-evaluations"], drawn["art-cpu"]
     for key, caption in FIGURES:
         if key in drawn:
             path = directory / "figures" / f"record-{key}.png"
-            drawn[key](path)
-            paths.append(path)
+            pending.append((drawn[key], path))
             links.append(f"![{caption}](figures/{path.name})\n\n*{caption} ({len(records)} "
                          "runs)*")
-    return paths, links
+    return pending, links

@@ -8,10 +8,12 @@ binomial", Biometrika 26 (1934) 404-413.
 from __future__ import annotations
 
 import math
+from functools import lru_cache
 
 LEVEL = 0.95
 
 
+@lru_cache(maxsize=None)  # a report asks for the same few (k, n) hundreds of times
 def clopper_pearson(k: int, n: int, level: float = LEVEL) -> tuple[float, float]:
     """The exact two-sided interval on a share of k successes in n runs (NaN, NaN if n = 0)."""
     if n == 0:
