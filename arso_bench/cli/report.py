@@ -25,6 +25,10 @@ def add_arguments(parser):
     parser.add_argument("--out", default="runs/compare", type=parse.directory_to_write,
                         help="where --compare writes report.md and figures/ "
                              "(default: %(default)s)")
+    parser.add_argument("--jobs", default=str(min(os.cpu_count() or 1, parse.MAX_JOBS)),
+                        type=parse.integer(1, parse.MAX_JOBS),
+                        help="processes drawing the figures, each figure in one (default: "
+                             "all cores, %(default)s); the files are the same for any number")
     parser.add_argument("--mixed", action="store_true",
                         help="with --compare: accept stores whose problems, N or budgets "
                              "differ")
@@ -64,7 +68,7 @@ def run(args) -> int:
 
     try:
         with warnings_as_lines():
-            report = build(args.directory)
+            report = build(args.directory, jobs=args.jobs)
     except StoreError as exc:
         raise parse.UsageError(str(exc)) from None
     print(f"{len(report['paths'])} files written; report: "
@@ -80,7 +84,7 @@ def run_compare(args) -> int:
 
     try:
         with warnings_as_lines():
-            report = compare(args.compare, args.out, mixed=args.mixed)
+            report = compare(args.compare, args.out, mixed=args.mixed, jobs=args.jobs)
     except StoreError as exc:
         raise parse.UsageError(str(exc)) from None
     print(f"{len(report['paths'])} files written; report: "

@@ -55,8 +55,10 @@ def combine(directories, mixed: bool = False) -> tuple[list[dict], dict]:
     return records, traces
 
 
-def compare(directories, out, mixed: bool = False, draw: bool = True) -> dict:
-    """Write ``out/report.md`` and ``out/figures/record-*.png`` (if ``draw``) over the stores.
+def compare(directories, out, mixed: bool = False, draw: bool = True,
+            jobs: int | None = None) -> dict:
+    """Write ``out/report.md`` and ``out/figures/record-*.png`` (if ``draw``, by ``jobs``
+    processes, :func:`arso_bench.report.easel.draw`) over the stores.
 
     Returns ``markdown`` and ``paths`` as :func:`arso_bench.report.build.build` does.
     """
@@ -70,7 +72,7 @@ def compare(directories, out, mixed: bool = False, draw: bool = True) -> dict:
         raise StoreError(f"cannot create {out}: {exc.strerror}") from None
     record = statistics.section(records, traces, out,
                                 suite_title(sorted({r["problem"] for r in records})), draw)
-    easel.draw(record["pending"])
+    easel.draw(record["pending"], jobs)
     head = [f"# arso-bench comparison: {', '.join(names(directories))}", ""]
     for k, (tag, d) in enumerate(zip(names(directories), directories)):
         n = sum(r["run_id"].startswith(f"{k}:") for r in records)
