@@ -103,7 +103,8 @@ def test_cli_table_reproduces_itself(capsys):
     out = json.loads(capsys.readouterr().out)
     assert main(argv) == 0
     lines = capsys.readouterr().out.splitlines()
-    printed = [float(v) for v in lines[1].split("=")[1].split(",")]
+    assert lines[1].startswith(f"start: {out['start']['name']} = ")
+    printed = [float(v) for v in lines[2].split("=")[1].split(",")]
     assert printed == out["lambdas_robust"]
     problems = [get_problem(f"oscillator:{v}") for v in ("scaled-1", "scaled-2")]
     objective = EnsembleObjective(problems, 2, rule="worst", budget=2)
@@ -111,7 +112,7 @@ def test_cli_table_reproduces_itself(capsys):
     single = objective.score(np.array(out["lambdas_single"]))
     assert out["training_objective"] == {"robust": robust, "single": single}
     assert robust <= single
-    assert lines[3] == (f"training objective (worst over scaled-1, scaled-2): robust "
+    assert lines[4] == (f"training objective (worst over scaled-1, scaled-2): robust "
                         f"{robust:.6g}, tuned on scaled-1 {single:.6g}")
 
 

@@ -6,7 +6,8 @@ checkable: the operator tuned on the training input is evaluated on each test in
 the operator tuned on that test input directly (same optimizer, N, seed and budget) and
 forward difference. "Same order of magnitude" is read as every J_i within a factor of 10 of
 the directly tuned operator's (our reading). Both tunings search the same operator family
-(:mod:`arso_bench.family`), so that a transfer is judged against the best of its own kind.
+(:mod:`arso_bench.family`) from the same start, so that a transfer is judged against the best
+of its own kind, found the same way.
 """
 from __future__ import annotations
 
@@ -41,14 +42,16 @@ class Transfer:
 
 
 def generalize(problem: str, train: str, tests: list[str], optimizer: str, n_params: int, *,
-               seed: int, budget: int, options: dict | None = None, family: str = "free"):
+               seed: int, budget: int, options: dict | None = None, family: str = "free",
+               start=None):
     """Tune on ``problem:train``; return (lambdas, [Transfer per test input]).
 
-    ``family`` (``free``, ``consistent``, ``order:P``) is the search space of the tuning on
-    ``train`` and of the direct tuning on each test input.
+    ``family`` (``free``, ``consistent``, ``order:P``) is the search space, and ``start``
+    (lambdas in it; default the family's, :func:`arso_bench.optimize`) the start, of the
+    tuning on ``train`` and of the direct tuning on each test input.
     """
     tuned = optimize(get_problem(f"{problem}:{train}"), optimizer, n_params, seed=seed,
-                     budget=budget, options=options, family=family)
+                     budget=budget, options=options, family=family, start=start)
     if tuned.lambdas is None:
         raise RuntimeError(f"tuning on {train} produced no result: {tuned.message}")
     lam = np.array(tuned.lambdas)
@@ -56,7 +59,7 @@ def generalize(problem: str, train: str, tests: list[str], optimizer: str, n_par
     for test in tests:
         p = get_problem(f"{problem}:{test}")
         direct = optimize(p, optimizer, n_params, seed=seed, budget=budget, options=options,
-                          family=family)
+                          family=family, start=start)
         out.append(Transfer(test, direct.lambdas, performance_index(p, lam),
                             np.array(direct.J), performance_index(p, np.array([1.0]))))
     return tuned, out

@@ -10,6 +10,7 @@ from ..analysis.dynamic_errors import (lambda_method, method, mode_errors, probl
 from ..registry import get_problem
 from ..operators import REAL_TIME_NAMES
 from . import parse
+from .operator_arg import is_card, read_card
 from .table import fmt, json_number, render
 
 NAME = "dynamic-errors"
@@ -31,10 +32,12 @@ def frequency(text: str) -> float:
 
 @parse.of_kind("names", of="operator", every=None, empty=False)
 def methods_arg(text: str) -> list:
-    """argparse type: comma-separated operator names this analysis can read."""
+    """argparse type: comma-separated operator names this analysis can read, or
+    operator.json files (each labelled by its path)."""
     try:
-        return [method(name) for name in parse.names("operator")(text)]
-    except ValueError as exc:
+        return [lambda_method(read_card(name)["lambdas"], name) if is_card(name) else
+                method(name) for name in parse.names("operator")(text)]
+    except ValueError as exc:  # a card's UsageError too
         raise argparse.ArgumentTypeError(str(exc)) from None
 
 
@@ -49,7 +52,8 @@ def lambdas_arg(text: str):
 
 def add_arguments(parser):
     parser.add_argument("--operators", default=methods_arg(DEFAULT), type=methods_arg,
-                        help=f"comma-separated operator names (default: {DEFAULT})")
+                        help=f"comma-separated operator names or operator.json files, as "
+                             f"`export` writes them (default: {DEFAULT})")
     parser.add_argument("--lambdas", type=lambdas_arg, help="also these coefficients, newest first")
     parser.add_argument("--muT", default=-0.2, type=parse.real,
                         help="mu T of the transfer-function test x' = mu x + u "

@@ -10,6 +10,7 @@ from ..engine.validate import check_compiled
 from ..registry import get_problem
 from ..operators import Operator, get_operator
 from . import parse
+from .operator_arg import is_card, read_card
 from .table import fmt, json_number, render
 
 NAME = "evaluate"
@@ -23,7 +24,8 @@ def add_arguments(parser):
                         help="problem name, optionally NAME:INPUT")
     parser.add_argument("--operators", default="fd,delayed-tustin,ab2,milne-reynolds",
                         type=parse.names("operator", empty=True),
-                        help="comma-separated operator names, empty for none "
+                        help="comma-separated operator names or operator.json files (as "
+                             "`export` writes them), empty for none "
                              "(default: %(default)s)")
     parser.add_argument("--lambdas", type=parse.lambdas,
                         help="also evaluate these coefficients, newest first")
@@ -104,6 +106,8 @@ def _abort_json(a) -> dict:
 
 
 def _operator(name: str) -> Operator:
+    if is_card(name):
+        return Operator(name, tuple(read_card(name)["lambdas"]))
     try:
         return get_operator(name)
     except ValueError as exc:

@@ -10,7 +10,7 @@ from ..engine.validate import check_compiled
 from ..family import consistency, order_met
 from ..registry import get_problem
 from . import parse
-from .operator_arg import add_operator_arguments, operator_in_family
+from .operator_arg import add_operator_arguments, operator_in_family, warn_inconsistent
 
 NAME = "export"
 HELP = ("write a tuned operator (operator.json, a Python stepper, C99 source with the rhs "
@@ -36,6 +36,7 @@ def run(args) -> int:
     problem_name, label, lambdas = operator_in_family(args)
     problem = get_problem(problem_name)
     check_compiled(problem)
+    warn_inconsistent(lambdas)
     if args.check:
         try:
             compiler()

@@ -3,11 +3,13 @@ from __future__ import annotations
 
 import json
 
+from ..analysis.classical_start import scorer
 from ..analysis.generalization import generalize
-from ..registry import get_problem
+from ..registry import get_optimizer, get_problem
 from . import parse
-from .family_arg import add_family_argument, family_for
+from .family_arg import family_for
 from .table import fmt, json_number, render
+from .user_start import add_start_arguments, start_for, start_json, start_line, user_family
 
 NAME = "generalize"
 HELP = "tune on one input history and judge the operator on others (the paper's generalisation test)"
@@ -31,23 +33,29 @@ def add_arguments(parser):
                         help="evaluations per tuning (default: 20000)")
     parser.add_argument("--option", action="append", metavar="KEY=VALUE", type=parse.key_value,
                         help="optimizer option")
-    add_family_argument(parser, "search space of every tuning (P < N)")
+    add_start_arguments(parser, "search space of every tuning (P < N)")
     parser.add_argument("--json", action="store_true", help="print one JSON object")
 
 
 def run(args) -> int:
     N, seed, budget, tests = args.params, args.seed, args.budget, args.test
-    family_for(args.family, N)
+    args.family = user_family(args.family, N)
+    family = family_for(args.family, N)
+    get_optimizer(args.optimizer, **dict(args.option or []))  # refused before any run
     for variant in [args.train] + tests:  # an unknown input fails here, before any tuning
         get_problem(f"{args.problem}:{variant}")
+    # Ours: every tuning starts where the tuning on the training input does, so that the
+    # transferred and the directly tuned operators differ by their input alone.
+    start = start_for(args.start, family, scorer([get_problem(f"{args.problem}:{args.train}")]))
     tuned, transfers = generalize(args.problem, args.train, tests, args.optimizer, N,
                                   seed=seed, budget=budget, options=dict(args.option or []),
-                                  family=args.family)
+                                  family=args.family, start=start.lambdas)
     states = get_problem(f"{args.problem}:{args.train}").states
     if args.json:
         print(json.dumps({
             "problem": args.problem, "train": args.train, "optimizer": args.optimizer, "N": N,
-            "family": args.family, "lambdas": tuned.lambdas, "tests": [{
+            "family": args.family, "start": start_json(start), "lambdas": tuned.lambdas,
+            "tests": [{
                 "test": t.test, "lambdas_direct": t.lambdas_direct, "same_order": t.same_order,
                 "J_transferred": [json_number(v) for v in t.J_transferred],
                 "J_direct": [json_number(v) for v in t.J_direct],
@@ -55,6 +63,7 @@ def run(args) -> int:
         return 0
     print(f"{args.optimizer}, N = {N}, family {args.family}, tuned on "
           f"{args.problem}:{args.train}: lambda = " + ", ".join(f"{v:.6g}" for v in tuned.lambdas))
+    print(start_line(start, N))
     for t in transfers:
         print(f"\non {t.test}: tuned there directly, lambda = "
               + ", ".join(f"{v:.6g}" for v in t.lambdas_direct)

@@ -1,9 +1,19 @@
 """The operator options shared by ``export`` and ``simulate``: given lambdas, a named
-operator, or the best operator stored by a sweep (of one run, or of one cell), in a family."""
+operator or an operator card (operator.json, as ``export`` writes it), or the best operator
+stored by a sweep (of one run, or of one cell), in a family."""
 from __future__ import annotations
 
-from ..operators import get_operator
+import json
+import math
+import sys
+from pathlib import Path
+
+from ..family import consistency, order_met
+from ..operators import OPERATORS, Operator, get_operator
 from . import parse
+
+# The schema an operator card names (arso_bench/export/card.py writes it).
+CARD_SCHEMA = "arso-bench/operator/1"
 from .family_arg import add_family_argument, family_of, in_family
 
 
@@ -14,7 +24,9 @@ def add_operator_arguments(parser) -> None:
     parser.add_argument("--lambdas", type=parse.lambdas,
                         help="the operator's coefficients, newest first")
     parser.add_argument("--operator", type=parse.name("operator"),
-                        help="a named lambda-operator instead (fd, ab2, ...)")
+                        help="a named lambda-operator instead (fd, ab2, ...), or an "
+                             "operator.json file as `export` writes it (its problem is the "
+                             "default of --problem)")
     parser.add_argument("--store", type=parse.store, metavar="DIR",
                         help="a sweep's store: take the best operator of --run, or of the "
                              "cell --optimizer/--params (default: of every run)")
@@ -53,20 +65,76 @@ def chosen_operator(args, family: str | None = None) -> tuple[str, str, tuple[fl
                                "selects runs of a --store; add --store DIR")
     if args.store is not None:
         return _from_store(args, family)
-    if args.problem is None:
-        raise parse.UsageError("--problem is required with --lambdas or --operator")
+    problem = args.problem
+    if problem is None and is_card(args.operator):
+        problem = card_problem(read_card(args.operator))
+    if problem is None:
+        raise parse.UsageError("--problem is required with --lambdas or --operator NAME")
     if args.lambdas is not None:
-        return args.problem, "lambdas", args.lambdas
+        return problem, "lambdas", args.lambdas
     op = lambda_operator(args.operator)
-    return args.problem, op.name, op.lambdas
+    return problem, op.name, op.lambdas
+
+
+def is_card(name: str | None) -> bool:
+    """Whether ``name`` (an --operator value) is to be read as an operator card: it is no
+    operator's name and names a file."""
+    return name is not None and name not in OPERATORS and Path(name).is_file()
+
+
+def read_card(path: str) -> dict:
+    """The operator card in ``path``, its ``lambdas`` checked (finite numbers, 1 to
+    MAX_PARAMS of them), or a UsageError in one line naming the file and what is wrong.
+
+    ``json`` reads the lambdas back to the same doubles ``export`` wrote (their shortest
+    round-trip form), so that the operator passes on bit for bit.
+    """
+    try:
+        with open(path, encoding="utf-8") as f:
+            card = json.load(f)
+    except OSError as exc:
+        raise parse.UsageError(f"cannot read {path}: {exc.strerror}") from None
+    except (UnicodeDecodeError, json.JSONDecodeError) as exc:
+        raise parse.UsageError(f"{path} is not an operator card: not JSON "
+                               f"({getattr(exc, 'msg', None) or exc.reason})") from None
+    schema = card.get("schema") if isinstance(card, dict) else None
+    if schema != CARD_SCHEMA:
+        raise parse.UsageError(f"{path} is not an operator card: schema {schema!r}, "
+                               f"expected {CARD_SCHEMA!r} (as `export` writes)")
+    lam = card.get("lambdas")
+    if (not isinstance(lam, list) or not 1 <= len(lam) <= parse.MAX_PARAMS
+            or not all(isinstance(v, (int, float)) and not isinstance(v, bool)
+                       and math.isfinite(v) for v in lam)):
+        raise parse.UsageError(f"{path}: 'lambdas' must be a list of 1 to {parse.MAX_PARAMS} "
+                               f"finite numbers, got {one_value(lam)}")
+    card["lambdas"] = [float(v) for v in lam]
+    return card
+
+
+def one_value(value, width: int = 60) -> str:
+    """``repr(value)``, cut to ``width`` characters for one line of an error."""
+    text = repr(value)
+    return text if len(text) <= width else text[:width - 3] + "..."
+
+
+def card_problem(card: dict) -> str:
+    """The instance an operator card was made on, ``NAME:VARIANT@T``."""
+    try:
+        return f"{card['problem']}:{card['variant']}@{float(card['T'])!r}"
+    except (KeyError, TypeError, ValueError):
+        raise parse.UsageError("the operator card names no problem, variant and T; "
+                               "give --problem") from None
 
 
 def lambda_operator(name: str):
-    """The named operator ``name``, refused in one line unless it is a lambda-operator."""
+    """The named operator ``name``, or the operator of the card in the file ``name``,
+    refused in one line unless it is a lambda-operator."""
+    if is_card(name):
+        return Operator(name, tuple(read_card(name)["lambdas"]))
     try:
         op = get_operator(name)
     except ValueError as exc:
-        raise parse.UsageError(str(exc)) from None
+        raise parse.UsageError(f"{exc}; or an operator.json file") from None
     if op.lambdas is None:
         raise parse.UsageError(f"{op.name} is not a lambda-operator x(k+1) = x(k) + "
                                "T sum_j lambda_j xdot(k-j)")
@@ -93,3 +161,17 @@ def _from_store(args, family) -> tuple[str, str, tuple[float, ...]]:
     best = min(records, key=lambda r: r["score"])
     label = f"{best['optimizer']} N={best['N']} seed {best['seed']} (run {best['run_id']})"
     return best["problem"], label, tuple(float(v) for v in best["lambdas"])
+
+
+def warn_inconsistent(lambdas) -> None:
+    """One warning line on stderr for an operator of order 0 (sum(lambda) != 1 beyond the
+    order rule's tolerance, :data:`arso_bench.family.ORDER_RTOL`, ours): under a constant
+    derivative xdot the state moves by T sum(lambda) xdot per step instead of T xdot, so
+    the simulation's time runs (sum(lambda) - 1) fast (slow if negative)."""
+    if order_met(lambdas).order > 0:
+        return
+    drift = consistency(lambdas)
+    print(f"arso-bench: warning: the operator has order 0 (sum(lambda) - 1 = {drift:.3g}): "
+          "under a constant derivative the state moves sum(lambda) times as far as it "
+          f"should, time runs {abs(drift) * 100:.3g} % {'fast' if drift > 0 else 'slow'}",
+          file=sys.stderr)

@@ -9,13 +9,16 @@ import numpy as np
 
 from ..engine.simulation import performance_index, simulate
 
+from ..analysis.classical_start import scorer
 from ..analysis.ensemble import AGGREGATES
 from ..family import consistency
-from ..registry import get_problem
+from ..operators import OPERATORS
+from ..registry import get_optimizer, get_problem
 from ..api import optimize
 from . import parse
-from .family_arg import add_family_argument, family_for, in_family
+from .family_arg import family_for
 from .table import fmt, json_number, render
+from .user_start import add_start_arguments, start_for, start_json, start_line, user_family
 
 NAME = "optimize"
 HELP = "tune the lambdas of one problem with one optimizer"
@@ -34,11 +37,9 @@ def add_arguments(parser):
                         help="seed of the run (default: 0)")
     parser.add_argument("--budget", default="20000", type=parse.integer(1, parse.MAX_BUDGET),
                         help="evaluations allowed (default: 20000)")
-    parser.add_argument("--start", type=parse.lambdas,
-                        help="start lambdas (default: forward difference, 1,0,...)")
     parser.add_argument("--option", action="append", metavar="KEY=VALUE", type=parse.key_value,
                         help="optimizer option; repeatable")
-    add_family_argument(parser, "search space (P < N)")
+    add_start_arguments(parser, "search space (P < N)")
     parser.add_argument("--train", type=parse.names("input"),
                         help="robust tuning: comma-separated inputs of --problem (its own, "
                              "e.g. input1,input2, random-SEED or scaled-SEED), J aggregated over them")
@@ -51,21 +52,24 @@ def add_arguments(parser):
 
 
 def run(args) -> int:
-    N, seed, budget, start = args.params, args.seed, args.budget, args.start
-    if start is not None and len(start) != N:
-        raise parse.UsageError(f"--start has {len(start)} values for --params {N}")
+    N, seed, budget = args.params, args.seed, args.budget
+    args.family = user_family(args.family, N)
     family = family_for(args.family, N)
-    if start is not None:
-        in_family(family, start, "--start", "give a start in the family or drop it")
+    # An unknown optimizer or option is refused before the start's runs compile anything.
+    get_optimizer(args.optimizer, **dict(args.option or []))
     if args.train is not None:
         from . import robust
 
         args.family_object = family
-        return robust.run(args, N, seed, budget, start)
+        return robust.run(args, N, seed, budget, args.start)
     if args.test is not None:
         raise parse.UsageError(f"--test {','.join(args.test)!r} goes with --train")
     problem = get_problem(args.problem)
-    result = optimize(problem, args.optimizer, N, seed=seed, budget=budget, start=start,
+    score_of = scorer([problem])
+    start = start_for(args.start, family, score_of)
+    ab = f"ab{N}"
+    ab_score = score_of(np.array(OPERATORS[ab].lambdas)) if ab in OPERATORS else math.inf
+    result = optimize(problem, args.optimizer, N, seed=seed, budget=budget, start=start.lambdas,
                       options=dict(args.option or []), family=args.family)
     J = result.J or (float("inf"),) * problem.n
     if args.json:
@@ -79,13 +83,16 @@ def run(args) -> int:
             "score": json_number(result.score), "evaluations": result.evaluations,
             "gradient_evaluations": result.gradient_evaluations,
             "wall_seconds": result.wall_seconds, "status": result.status,
-            "message": result.message}))
+            "message": result.message, "start": start_json(start),
+            "score_ab": ({"name": ab, "score": ab_score}
+                         if math.isfinite(ab_score) else None)}))
         return 0
     paper = [p for p in problem.published if p.lambdas is not None and len(p.lambdas) == N]
     print(f"{args.optimizer} on {problem.name}, N = {N}"
           + ("" if args.family == "free" else f", family {args.family}")
           + f", seed {seed}: {result.status}"
           + (f" ({result.message})" if result.message else ""))
+    print(start_line(start, N))
     print("lambda = " + (", ".join(repr(v) for v in result.lambdas) if result.lambdas else "-"))
     if result.lambdas:
         print(f"sum(lambda) - 1 = {consistency(result.lambdas):.3g}")
@@ -98,15 +105,18 @@ def run(args) -> int:
     cost = (f"{result.evaluations} evaluations, {result.gradient_evaluations} gradient "
             f"evaluations, {result.wall_seconds:.2f} s")
     fd_aborts = not np.isfinite(performance_index(problem, np.array([1.0]))).all()
+    beside = (f" (start {start.name} " + (fmt(start.score, 4) if math.isfinite(start.score)
+                                          else "aborts")
+              + (f", {ab.upper()} {fmt(ab_score, 4)}" if math.isfinite(ab_score) else "") + ")")
     if math.isinf(result.score):
         print(f"{cost}; every trial aborted, none has a score")
     elif fd_aborts:
-        print(f"score {fmt(result.score, 4)} = mean log10 J (forward difference, the score's "
-              f"unit, aborts on this problem); {cost}")
+        print(f"score {fmt(result.score, 4)}{beside} = mean log10 J (forward difference, the "
+              f"score's unit, aborts on this problem); {cost}")
     else:
-        print(f"score {fmt(result.score, 4)} decades vs forward difference; {cost}")
+        print(f"score {fmt(result.score, 4)} decades vs forward difference{beside}; {cost}")
     if math.isinf(result.score):
-        _explain_start(problem, start if start is not None else (1.0,) + (0.0,) * (N - 1))
+        _explain_start(problem, start.lambdas)
     return 0
 
 

@@ -27,7 +27,8 @@ def add_arguments(parser):
     parser.add_argument("--lambdas", type=parse.lambdas,
                         help="the operator's coefficients, newest first")
     parser.add_argument("--operator", type=parse.name("operator"),
-                        help="a named lambda-operator instead (fd, ab2, ...)")
+                        help="a named lambda-operator instead (fd, ab2, ...), or an "
+                             "operator.json file as `export` writes it")
     parser.add_argument("--T", type=parse.period, help="sample period (default: the problem's)")
     parser.add_argument("--plot", metavar="FILE.png", type=parse.figure_to_write,
                         help="write the stability-region figure")
