@@ -94,7 +94,8 @@ def test_evaluate(tmp_path):
 @real_call("optimize")
 def test_optimize(tmp_path):
     r = json.loads(ok(tmp_path, "optimize", "--problem", "oscillator", "--optimizer",
-                      "nelder-mead", "--params", "2", "--budget", "50", "--json"))
+                      "nelder-mead", "--params", "2", "--budget", "50", "--start", "1,0",
+                      "--family", "free", "--json"))
     assert r["score"] == pytest.approx(-0.92218, abs=1e-5) and r["evaluations"] <= 50
 
 
