@@ -18,7 +18,7 @@ from .parse import UsageError, one_line
 
 COMMANDS = ["list_cmd", "evaluate", "bench", "optimize", "generalize", "run", "report", "stability",
             "export", "simulate", "pareto", "work_precision", "dynamic_errors",
-            "export_data", "references"]
+            "export_data", "references", "operator_card"]
 
 # Errors in what the program was given (arguments, plugins, the store's directory), not in
 # the program: one line, exit status 2.

@@ -11,7 +11,7 @@ from collections import Counter
 
 from ..harness.store import Store
 from ..harness.sweep import store_facts
-from . import dominance, figures, protocol, statistics, tables
+from . import card, dominance, figures, protocol, statistics, tables
 from .cells import best_scores
 from .families import families_table
 from .runtimes import DISTANCES, ECDF_DISTANCES, as_arrays, label, summary
@@ -76,7 +76,8 @@ def build(directory) -> dict:
                 links.append(f"![{caption}](figures/{path.name})\n\n*{caption} "
                              f"({len(runs)} runs)*")
         parts.append("### Figures\n\n" + "\n\n".join(links))
-    parts += [record["body"], dominance.section(records), _endings(records), _errors(records)]
+    parts += [record["body"], dominance.section(records), card.section(records),
+              _endings(records), _errors(records)]
     text = "\n\n".join(p for p in parts if p) + "\n"
     store.write_text("report.md", text)
     return {"rows": rows, "markdown": text, "paths": paths}
