@@ -157,6 +157,7 @@ BASE = {
     "work-precision": {"--budget": "1", "--out": "{tmp}"},
     "export": {"--problem": "oscillator", "--operator": "ab2", "--out": "{tmp}"},
     "simulate": {"--problem": "oscillator", "--operator": "ab2"},
+    "operator": {"--problem": "oscillator", "--operator": "ab2"},
     "export-data": {"--format": "ioh", "--out": "{tmp}"},
     "references": {"--problems": "oscillator", "--params": "1", "--optimizers": "nelder-mead",
                    "--seeds": "1", "--budget": "10", "--jobs": "1", "--out": "{tmp}/r.json"},
@@ -164,7 +165,8 @@ BASE = {
 # Options that exclude another of BASE: testing the first drops the second.
 EXCLUDES = {("stability", "--lambdas"): "--operator", ("export", "--lambdas"): "--operator",
             ("export", "--store"): "--operator", ("simulate", "--lambdas"): "--operator",
-            ("simulate", "--store"): "--operator"}
+            ("simulate", "--store"): "--operator", ("operator", "--lambdas"): "--operator",
+            ("operator", "--store"): "--operator"}
 GOOD = {("name", "problem"): "oscillator", ("name", "optimizer"): "arso",
         ("name", "operator"): "ab2", ("name", "input"): "input1", ("store", None): "{store}"}
 

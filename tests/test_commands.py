@@ -144,6 +144,15 @@ def test_stability(tmp_path):
 
 
 @pytest.mark.process
+@real_call("operator")
+def test_operator(tmp_path):
+    card = json.loads(ok(tmp_path, "operator", "--problem", "oscillator", "--operator", "ab2",
+                         "--json"))
+    assert card["lambdas"] == [1.5, -0.5] and card["order_conditions"]["order"] == 2
+    assert card["comparison"][1]["operator"] == "ab2" and card["largest_stable_T"]["T"] > 0.5
+
+
+@pytest.mark.process
 @real_call("export")
 def test_export(tmp_path):
     args = ("export", "--problem", "oscillator", "--operator", "ab2", "--out", "rel", "--check")
