@@ -103,6 +103,17 @@ def test_errors_at_the_modes_are_those_of_dynamic_errors(ab2_card):
     assert len(m["gain_error"]) == len(m["phase_error"]) == len(q)
 
 
+def test_gain_and_phase_at_the_modes_are_those_of_euler_in_closed_form():
+    # Forward difference on x' = mu x + u, u = exp(i w t): X z = X + T (mu X + 1), so with
+    # q = mu T and z = exp(i w T), H*/H = (i w T - q) / (z - 1 - q); the card takes w = |mu|.
+    m = modes(get_problem("aircraft6"), (1.0,))
+    for (re, im), gain, phase in zip(m["q"], m["gain_error"], m["phase_error"]):
+        q = complex(re, im)
+        ratio = (1j * abs(q) - q) / (np.exp(1j * abs(q)) - 1 - q)
+        assert gain == pytest.approx(abs(ratio) - 1, rel=1e-9, abs=1e-12)
+        assert phase == pytest.approx(np.angle(ratio), rel=1e-9, abs=1e-12)
+
+
 def test_c_timing_is_measured_beside_ab_n(ab2_card):
     c = ab2_card["c_cost"]
     assert c["ab"] == "ab2"
@@ -140,6 +151,15 @@ def test_operator_json_round_trips_the_lambdas():
     assert text.returncode == 0, text.stderr
     assert "order 3" in text.stdout and "largest stable T:" in text.stdout
     assert "\nab3 " in text.stdout and "\nrk4 " in text.stdout
+
+
+def test_operator_takes_the_best_run_of_a_store(local_store):
+    records = [r for r in Store(local_store).records if r["N"] == 2 and r.get("lambdas")
+               and r.get("score") is not None]
+    best = min(records, key=lambda r: r["score"])
+    done = in_process("operator", "--store", str(local_store), "--params", "2", "--json")
+    assert done.returncode == 0, done.stderr
+    assert json.loads(done.stdout)["lambdas"] == best["lambdas"]
 
 
 @pytest.mark.parametrize("argv, words", [
