@@ -70,8 +70,8 @@ def _largest_T(r: dict, T: float) -> str:
     bound = "at least " if r["at_least"] else ""
     lin = "" if r["linearised_T"] is None else \
         f"; the linearised margin alone allows {r['linearised_T']:.4g} s"
-    return (f"largest stable T: {bound}{r['T']:.4g} s ({r['ratio']:.3g} x T = {T:g} s; "
-            f"{r['criterion']}, bisection to {r['rtol']:g}{lin})")
+    return (f"largest stable T: {bound}{r['T']:.4g} s, {r['ratio']:.3g} times the problem's "
+            f"{T:g} s ({r['criterion']}, bisection to {r['rtol']:g}{lin})")
 
 
 def _margin(st: dict) -> str:
