@@ -12,6 +12,7 @@ from arso_bench.analysis.operator_card import (CLASSICS, T_RTOL, largest_stable_
                                                run_ends)
 from arso_bench.analysis.dynamic_errors import lambda_method, root_error
 from arso_bench.export.c_timing import c_timing
+from arso_bench.export import export
 from arso_bench.export.card import operator_card
 from arso_bench.harness.store import Store
 from arso_bench.linear.linearisation import eigenvalues
@@ -151,6 +152,19 @@ def test_operator_json_round_trips_the_lambdas():
     assert text.returncode == 0, text.stderr
     assert "order 3" in text.stdout and "largest stable T:" in text.stdout
     assert "\nab3 " in text.stdout and "\nrk4 " in text.stdout
+
+
+def test_export_writes_the_card_that_operator_prints(tmp_path):
+    export(get_problem("oscillator"), AB2, tmp_path)
+    written = json.loads((tmp_path / "operator.json").read_text())
+    done = in_process("operator", "--problem", "oscillator", "--operator", "ab2", "--json")
+    assert done.returncode == 0, done.stderr
+    printed = json.loads(done.stdout)
+    for card in (written, printed):
+        card["c_cost"].pop("cached", None)  # the first measurement or the one kept
+    assert {"comparison", "largest_stable_T", "stability", "modes", "c_cost"} <= set(written)
+    same = set(printed) - {"command", "files"}
+    assert {k: written[k] for k in same} == {k: printed[k] for k in same}
 
 
 def test_operator_takes_the_best_run_of_a_store(local_store):
