@@ -9,6 +9,9 @@ A problem instance is named ``NAME[:VARIANT][@T]``:
 - ``@T`` samples the instance at period T instead of the problem's own (``aircraft6@0.25``);
   T must divide the horizon, and the problem's published results (printed for its own T)
   are not attached to such an instance.
+
+``fmu:PATH.fmu[:csv=FILE][:horizon=SECONDS][@T]`` is a problem built from an FMI 2.0
+model-exchange FMU (:mod:`arso_bench.fmu`).
 """
 from __future__ import annotations
 
@@ -69,6 +72,13 @@ def split_instance(name: str) -> tuple[str, str, float | None]:
 
 def _instance(name: str) -> Problem:
     base, variant, T = split_instance(name)
+    if base == "fmu":
+        try:
+            from .fmu import fmu_problem  # its checks and period are its own (docs/fmu.md)
+
+            return fmu_problem(variant, T)
+        except (ValueError, ProblemError) as exc:
+            raise PluginError(f"problem {name!r}: {exc}") from None
     factory = problems.load(base)
     try:
         seed, scaled = seed_of(variant), seed_of(variant, SCALED)

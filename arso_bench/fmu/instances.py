@@ -1,0 +1,175 @@
+"""An FMU's derivatives as an rhs that numba compiles: the FMI C functions through ctypes.
+
+The rhs of an FMU is its C code: ``fmi2SetContinuousStates``, ``fmi2SetReal`` on the inputs
+and ``fmi2GetDerivatives``. numba calls a ctypes function whose arguments are pointers and
+sizes in nopython mode (numba documentation, "Interfacing with C code: ctypes"), so the rhs
+below is one function that runs in plain Python on floats (the RK4 reference, the checks)
+and compiled inside the engine's kernels, with the same C code in both: every J, the
+reference and ``simulate`` see one model. It cannot be traced on CasADi symbols nor run on
+numpy arrays of shape (B,): the load-time check (:mod:`arso_bench.engine.validate`) finds so,
+warns in one line, and gradient methods and the linearisation are refused.
+
+An FMI instance holds the states and inputs last set in it, so two threads must not share
+one: the batched kernel runs candidates on numba's threads, so one instance is made per
+numba thread (``numba.config.NUMBA_NUM_THREADS``) and each call uses its thread's
+(``numba.get_thread_id``), ours. An FMU that declares
+``canBeInstantiatedOnlyOncePerProcess`` is refused unless numba runs one thread.
+
+Each instance is set up at the DefaultExperiment's start time, initialised, taken through
+its event iteration (``fmi2NewDiscreteStates`` until it asks for no more) and put into
+continuous-time mode, where it stays: the rhs never sets the time, handles no events and
+never calls ``fmi2CompletedIntegratorStep`` (ours; the problem contract's rhs(x, u) has no
+time, see :mod:`arso_bench.problem`). A call whose FMI status is an error returns NaN
+derivatives, which abort the trial (J = +inf).
+
+References
+----------
+Modelica Association, FMI 2.0.4 (2022), sections 3.1 (the model-exchange state machine) and
+3.2.2 (``fmi2SetContinuousStates``, ``fmi2GetDerivatives``).
+fmpy 0.3 source: ``fmpy.fmi2.FMU2Model`` (loading the library, ``instantiate``).
+"""
+from __future__ import annotations
+
+import atexit
+import ctypes
+import shutil
+import tempfile
+
+import numba
+import numpy as np
+from numba.extending import overload
+
+from ..problem import ProblemError
+from .description import Description
+
+FMI2_WARNING = 1  # fmi2Status: fmi2OK = 0, fmi2Warning = 1, then the errors
+# How the rhs is written for n states and r inputs: a tuple of n derivatives with constant
+# indices, since numba builds only tuples of a length fixed when it compiles.
+_SOURCE = """
+def rhs(x, u):
+    c = int(components[numba.get_thread_id()])
+    xs, us = floats(x, {n}), floats(u, {r})
+    status = set_states(c, xs.ctypes.data, {n})
+    if {r} > 0:
+        status = max(status, set_real(c, references.ctypes.data, {r}, us.ctypes.data))
+    out = np.empty({n})
+    status = max(status, get_derivatives(c, out.ctypes.data, {n}))
+    if status > FMI2_WARNING:
+        out[:] = np.nan
+    return ({result},)
+"""
+
+
+class Instances:
+    """The FMU's binary, loaded once, and one initialised instance per numba thread.
+
+    Parameters
+    ----------
+    description : Description
+        The checked model description.
+
+    Attributes
+    ----------
+    rhs : callable
+        ``rhs(x, u) -> tuple`` of n derivatives, for the n states and the FMU's real inputs.
+    x0 : tuple of float
+        The continuous states after initialisation (``fmi2GetContinuousStates``): the start
+        values, as the FMU computes them.
+    """
+
+    def __init__(self, description: Description):
+        from fmpy import extract
+        from fmpy.fmi2 import FMU2Model
+
+        d = description
+        count = numba.config.NUMBA_NUM_THREADS
+        if d.model.modelExchange.canBeInstantiatedOnlyOncePerProcess and count > 1:
+            raise ProblemError(f"{d.path.name} can be instantiated only once per process "
+                               f"and numba runs {count} threads; set NUMBA_NUM_THREADS=1")
+        self._directory = tempfile.mkdtemp(prefix="arso-fmu-")
+        atexit.register(shutil.rmtree, self._directory, ignore_errors=True)
+        extract(str(d.path), self._directory)
+        self._fmus = []
+        try:
+            for k in range(count):
+                fmu = FMU2Model(guid=d.model.guid, unzipDirectory=self._directory,
+                                modelIdentifier=d.identifier, instanceName=f"arso{k}")
+                self._fmus.append(fmu)  # kept: its callbacks must outlive the instance
+                _initialise(fmu, d)
+        except Exception as exc:
+            raise ProblemError(f"{d.path.name} failed to initialise: "
+                               f"{_first_line(exc)}") from None
+        n = len(d.states)
+        x = (ctypes.c_double * n)()
+        self._fmus[0].getContinuousStates(x, n)
+        self.x0 = tuple(float(v) for v in x)
+        self.rhs = _rhs(self._fmus, len(d.states), [v.reference for v in d.inputs])
+
+
+def _initialise(fmu, d: Description) -> None:
+    fmu.instantiate()
+    fmu.setupExperiment(startTime=d.start_time)
+    fmu.enterInitializationMode()
+    fmu.exitInitializationMode()
+    while True:
+        new_discrete_states, _, _, _, _, _ = fmu.newDiscreteStates()
+        if not new_discrete_states:
+            break
+    fmu.enterContinuousTimeMode()
+
+
+def floats(values, n: int) -> np.ndarray:
+    """The first n of ``values`` as a float array; a TypeError for anything but numbers.
+
+    In Python a CasADi symbol or a numpy array in ``values`` would become NaN or raise a
+    message about neither, so the load-time check would report a wrong derivative rather
+    than the reason; compiled, the kernels pass arrays of floats and this is a plain copy.
+    """
+    out = np.empty(n)
+    for i in range(n):
+        v = values[i]
+        if not isinstance(v, (float, int, np.floating, np.integer)):
+            raise TypeError(f"an FMU's rhs is its compiled C code and takes numbers, not "
+                            f"{type(v).__name__}")
+        out[i] = v
+    return out
+
+
+@overload(floats)
+def _floats_compiled(values, n):
+    def copy(values, n):
+        out = np.empty(n)
+        for i in range(n):
+            out[i] = values[i]
+        return out
+    return copy
+
+
+def _rhs(fmus, n: int, references: list[int]):
+    def function(name, *argtypes):
+        # dll[name] makes a new function object, leaving fmpy's own (with its argtypes) alone.
+        f = fmus[0].dll[name]
+        f.argtypes, f.restype = list(argtypes), ctypes.c_int
+        return f
+
+    pointer, size = ctypes.c_void_p, ctypes.c_size_t
+    namespace = dict(
+        np=np, numba=numba, floats=floats, FMI2_WARNING=FMI2_WARNING,
+        components=np.array([ctypes.cast(f.component, ctypes.c_void_p).value for f in fmus],
+                            dtype=np.uintp),
+        references=np.array(references, dtype=np.uint32),
+        set_states=function("fmi2SetContinuousStates", pointer, pointer, size),
+        set_real=function("fmi2SetReal", pointer, pointer, size, pointer),
+        get_derivatives=function("fmi2GetDerivatives", pointer, pointer, size),
+        # Held so that the instances live as long as the rhs that points into them.
+        _fmus=fmus, __name__=__name__)
+    r = len(references)
+    source = _SOURCE.format(
+        n=n, r=r, result=", ".join(f"out[{i}]" for i in range(n)))
+    exec(compile(source, "<fmu rhs>", "exec"), namespace)
+    return namespace["rhs"]
+
+
+def _first_line(exc: Exception) -> str:
+    lines = str(exc).strip().splitlines()
+    return lines[0] if lines else type(exc).__name__
