@@ -22,6 +22,7 @@ import fmpy
 from arso_bench import get_problem, optimize, performance_index, reference, simulate
 from arso_bench.engine.validate import validate
 from arso_bench.operators import get_operator
+from arso_bench.plugins import PluginError
 from arso_bench.problem import Problem, ProblemError, State
 from arso_bench.problems.vanderpol import vanderpol
 from commands import in_a_process, in_process, said
@@ -188,6 +189,38 @@ def test_msd_driven_by_a_csv(fmus, tmp_path):
     # The force steps: the run differs from the one held at 0.5 N.
     assert not np.allclose(simulate(p, [1.0]), simulate(get_problem(f"fmu:{fmus['msd']}@{T}"),
                                                          [1.0]))
+
+
+def test_a_period_and_a_horizon_given_in_the_name(fmus):
+    p = get_problem(f"fmu:{fmus['vanderpol']}@0.05")
+    q = vanderpol_unforced().with_T(0.05)
+    assert (p.T, p.M, p.ref_substeps) == (0.05, 300, q.ref_substeps)
+    np.testing.assert_allclose(J(p, "ab2"), J(q, "ab2"), rtol=1e-9, atol=0)
+    r = get_problem(f"fmu:{fmus['msd']}:horizon=4@0.1")
+    assert (r.horizon, r.M) == (4.0, 40)
+    np.testing.assert_allclose(
+        J(r, "ab2"), J(dataclasses.replace(msd_python(0.1, lambda t: (0.5,)), horizon=4.0), "ab2"),
+        rtol=1e-9, atol=0)
+
+
+def test_a_model_without_inputs_gets_a_placeholder(fmus, tmp_path):
+    """vanderpol.fmu with u declared a parameter: no input is left."""
+    with zipfile.ZipFile(fmus["vanderpol"]) as z:
+        files = {name: z.read(name) for name in z.namelist()}
+    xml = files["modelDescription.xml"].decode()
+    files["modelDescription.xml"] = xml.replace(
+        'causality="input" variability="continuous"',
+        'causality="parameter" variability="fixed" initial="exact"').encode()
+    path = tmp_path / "closed.fmu"
+    with zipfile.ZipFile(path, "w") as z:
+        for name, data in files.items():
+            z.writestr(name, data)
+    p = get_problem(f"fmu:{path}")
+    assert p.inputs == ("none",) and p.r == 1
+    for name in OPERATORS:
+        np.testing.assert_allclose(J(p, name), J(vanderpol_unforced(), name), rtol=1e-9, atol=0)
+    with pytest.raises(PluginError, match="no real inputs for csv="):
+        get_problem(f"fmu:{path}:csv={tmp_path / 'any.csv'}")
 
 
 def test_evaluate_on_the_command_line(fmus):
