@@ -8,6 +8,7 @@ built-in ``vanderpol`` (mu = 1, x0 = (2, 0), T = 0.1, 15 s) with its input u hel
 """
 import csv
 import dataclasses
+import json
 import math
 import os
 import shutil
@@ -20,6 +21,7 @@ import pytest
 
 import fmpy
 from arso_bench import get_problem, optimize, performance_index, reference, simulate
+from arso_bench.engine.simulation import grid
 from arso_bench.engine.validate import validate
 from arso_bench.operators import get_operator
 from arso_bench.plugins import PluginError
@@ -112,6 +114,16 @@ def test_the_rhs_is_the_fmus_c_code(fmus):
         p.rhs((np.zeros(3), np.zeros(3)), u)
 
 
+def test_an_fmi_error_gives_nan_derivatives(fmus):
+    """vanderpol.fmu's fmi2GetDerivatives fails beyond |y| = 5, its declared range."""
+    p = get_problem(f"fmu:{fmus['vanderpol']}")
+    assert np.isnan(p.rhs((5.5, 0.0), (0.0,))).all()
+    assert p.rhs((-5.0, 0.0), (0.0,)) == (0.0, 5.0)  # on the boundary, inside the range
+    compiled = grid(p).kernels.rhs
+    assert np.isnan(compiled(np.array([5.5, 0.0]), np.array([0.0]))).all()
+    np.testing.assert_array_equal(compiled(np.array([-5.0, 0.0]), np.array([0.0])), [0.0, 5.0])
+
+
 @pytest.mark.parametrize("name", OPERATORS)
 def test_vanderpol_equals_the_builtin(fmus, name):
     p, q = get_problem(f"fmu:{fmus['vanderpol']}"), vanderpol_unforced()
@@ -147,8 +159,6 @@ def test_optimize_on_the_command_line(fmus):
     r = in_process("optimize", "--problem", f"fmu:{fmus['vanderpol']}", "--optimizer",
                    "nelder-mead", "--params", "2", "--seed", "3", "--budget", "300", "--json")
     assert r.returncode == 0, r.stderr
-    import json
-
     lambdas = json.loads(r.stdout)["lambdas"]
     b = optimize(vanderpol_unforced(), "nelder-mead", 2, seed=3, budget=300)
     np.testing.assert_allclose(lambdas, b.lambdas, rtol=0, atol=1e-6)
@@ -227,9 +237,8 @@ def test_evaluate_on_the_command_line(fmus):
     r = in_process("evaluate", "--problem", f"fmu:{fmus['vanderpol']}", "--operators",
                    ",".join(OPERATORS), "--json")
     assert r.returncode == 0, r.stderr
-    import json
-
-    got = {row["operator"]: [row["J"]["y"], row["J"]["v"]] for row in json.loads(r.stdout)["results"]}
+    rows = json.loads(r.stdout)["results"]
+    got = {row["operator"]: [row["J"]["y"], row["J"]["v"]] for row in rows}
     for name in OPERATORS:
         np.testing.assert_allclose(got[name], J(vanderpol_unforced(), name), rtol=1e-9, atol=0)
 
@@ -288,7 +297,8 @@ def bad(fmus, tmp_path_factory):
 @pytest.mark.parametrize("command", ["evaluate", "simulate"])
 def test_bad_input_is_one_line_and_status_2(bad, case, command):
     spec, says = bad[case]
-    r = in_process(command, "--problem", spec, *([] if command == "evaluate" else ["--operator", "ab2"]))
+    operator = [] if command == "evaluate" else ["--operator", "ab2"]  # simulate needs one
+    r = in_process(command, "--problem", spec, *operator)
     assert r.returncode == 2
     lines = said(r.stderr)
     assert len(lines) == 1 and says in lines[0] and "Traceback" not in r.stderr, r.stderr

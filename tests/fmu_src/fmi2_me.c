@@ -3,7 +3,8 @@
    The model header (MODEL, a quoted file name given with -D) defines MODEL_GUID, N_REALS (the
    Real variables, value references 0 .. N_REALS-1), N_STATES, the value references STATES[]
    and DERIVATIVES[], the start values START[] and derivatives(r), which writes the
-   derivatives into r from the other entries of r. Everything that is not a Real is refused:
+   derivatives into r from the other entries of r and returns 0, or 1 where the model is
+   not valid (fmi2GetDerivatives then returns fmi2Error, as a failed assert would). Everything that is not a Real is refused:
    these models have none. Written for the tests of arso_bench.fmu, after the FMI 2.0
    standard (Modelica Association, FMI 2.0.4, sections 2.1 and 3.2). */
 #include <stdlib.h>
@@ -131,7 +132,7 @@ fmi2Status fmi2GetDerivatives(fmi2Component c, fmi2Real dx[], size_t n)
     Instance *m = c;
     size_t i;
     if (n != N_STATES) return fmi2Error;
-    derivatives(m->r);
+    if (derivatives(m->r) != 0) return fmi2Error;
     for (i = 0; i < n; i++) dx[i] = m->r[DERIVATIVES[i]];
     return fmi2OK;
 }

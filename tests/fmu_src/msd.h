@@ -7,8 +7,9 @@ static const fmi2ValueReference STATES[N_STATES] = {0, 2};
 static const fmi2ValueReference DERIVATIVES[N_STATES] = {1, 3};
 static const fmi2Real START[N_REALS] = {0.1, 0.0, 0.0, 0.0, 0.0, 2.0, 0.8, 8.0};
 
-static void derivatives(fmi2Real *r)
+static int derivatives(fmi2Real *r)
 {
     r[1] = r[2];
     r[3] = (r[4] - r[6] * r[2] - r[7] * r[0]) / r[5];
+    return 0;
 }
