@@ -13,6 +13,7 @@ import math
 import os
 import shutil
 import subprocess
+import sys
 import zipfile
 from pathlib import Path
 
@@ -133,9 +134,9 @@ def test_vanderpol_equals_the_builtin(fmus, name):
     np.testing.assert_allclose(Jp, Jq, rtol=1e-9, atol=0)
 
 
-def test_the_batched_kernel_gives_each_candidate_its_own_instance(fmus):
-    """Candidates run on numba's threads at once; one shared FMI instance would mix their
-    states."""
+def test_the_batched_kernel_serialises_the_fmus_calls(fmus):
+    """Candidates run on numba's threads at once through one FMI instance: calls that
+    interleaved would mix their states."""
     p = get_problem(f"fmu:{fmus['vanderpol']}")
     rng = np.random.default_rng(1)
     lambdas = np.array([1.5, -0.5]) + rng.uniform(-0.2, 0.2, size=(64, 2))
@@ -144,6 +145,22 @@ def test_the_batched_kernel_gives_each_candidate_its_own_instance(fmus):
     np.testing.assert_array_equal(batch, single)
     np.testing.assert_allclose(batch, performance_index(vanderpol_unforced(), lambdas),
                                rtol=1e-9, atol=0)
+
+
+def test_the_rhs_leaves_numbas_threading_layer_unloaded(fmus):
+    """A sweep's forkserver compiles and runs the single-candidate kernel; once numba's
+    threading layer (GNU OpenMP) is loaded it can no longer fork its workers."""
+    code = ("import sys, numba, numpy as np\n"
+            "from arso_bench import get_problem, performance_index\n"
+            "p = get_problem(sys.argv[1])\n"
+            "performance_index(p, np.array([1.5, -0.5]))\n"
+            "try:\n"
+            "    print(numba.threading_layer())\n"
+            "except ValueError:\n"
+            "    print('unloaded')\n")
+    done = subprocess.run([sys.executable, "-P", "-c", code, f"fmu:{fmus['vanderpol']}"],
+                          capture_output=True, text=True, timeout=300)
+    assert done.returncode == 0 and done.stdout == "unloaded\n", done.stdout + done.stderr
 
 
 def test_nelder_mead_finds_the_same_lambdas(fmus):

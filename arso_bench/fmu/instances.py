@@ -9,13 +9,17 @@ reference and ``simulate`` see one model. It cannot be traced on CasADi symbols 
 numpy arrays of shape (B,): the load-time check (:mod:`arso_bench.engine.validate`) finds so,
 warns in one line, and gradient methods and the linearisation are refused.
 
-An FMI instance holds the states and inputs last set in it, so two threads must not share
-one: the batched kernel runs candidates on numba's threads, so one instance is made per
-numba thread (``numba.config.NUMBA_NUM_THREADS``) and each call uses its thread's
-(``numba.get_thread_id``), ours. An FMU that declares
-``canBeInstantiatedOnlyOncePerProcess`` is refused unless numba runs one thread.
+An FMI instance holds the states and inputs last set in it, and the batched kernel runs
+candidates on numba's threads (ctypes releases the GIL too), so one call's three FMI
+functions run under a mutex, ``pthread_mutex_lock`` of the C library called as the FMI
+functions are (ours). One instance per thread, picked by ``numba.get_thread_id``, was the
+other way, but that call loads numba's threading layer (GNU OpenMP), after which the
+sweep's forkserver cannot fork its workers (:mod:`arso_bench.harness.warm`); and an FMU may
+declare that it can be instantiated only once per process. So the FMU's own calls are
+serial, while the rest of each candidate's run is parallel; on a platform without POSIX
+threads (Windows) the FMU is refused.
 
-Each instance is set up at the DefaultExperiment's start time, initialised, taken through
+The instance is set up at the DefaultExperiment's start time, initialised, taken through
 its event iteration (``fmi2NewDiscreteStates`` until it asks for no more) and put into
 continuous-time mode, where it stays: the rhs never sets the time, handles no events and
 never calls ``fmi2CompletedIntegratorStep`` (ours; the problem contract's rhs(x, u) has no
@@ -32,10 +36,10 @@ from __future__ import annotations
 
 import atexit
 import ctypes
+import os
 import shutil
 import tempfile
 
-import numba
 import numpy as np
 from numba.extending import overload
 
@@ -43,17 +47,20 @@ from ..problem import ProblemError
 from .description import Description
 
 FMI2_WARNING = 1  # fmi2Status: fmi2OK = 0, fmi2Warning = 1, then the errors
+# Room for a pthread_mutex_t: 40 bytes on Linux x86-64, 64 on macOS (ours, with margin).
+MUTEX_BYTES = 128
 # How the rhs is written for n states and r inputs: a tuple of n derivatives with constant
 # indices, since numba builds only tuples of a length fixed when it compiles.
 _SOURCE = """
 def rhs(x, u):
-    c = int(components[numba.get_thread_id()])
     xs, us = floats(x, {n}), floats(u, {r})
-    status = set_states(c, xs.ctypes.data, {n})
-    if {r} > 0:
-        status = max(status, set_real(c, references.ctypes.data, {r}, us.ctypes.data))
     out = np.empty({n})
-    status = max(status, get_derivatives(c, out.ctypes.data, {n}))
+    lock(mutex)
+    status = set_states(component, xs.ctypes.data, {n})
+    if {r} > 0:
+        status = max(status, set_real(component, references.ctypes.data, {r}, us.ctypes.data))
+    status = max(status, get_derivatives(component, out.ctypes.data, {n}))
+    unlock(mutex)
     if status > FMI2_WARNING:
         out[:] = np.nan
     return ({result},)
@@ -61,7 +68,7 @@ def rhs(x, u):
 
 
 class Instances:
-    """The FMU's binary, loaded once, and one initialised instance per numba thread.
+    """The FMU's binary, loaded once, and one initialised instance.
 
     Parameters
     ----------
@@ -82,28 +89,25 @@ class Instances:
         from fmpy.fmi2 import FMU2Model
 
         d = description
-        count = numba.config.NUMBA_NUM_THREADS
-        if d.model.modelExchange.canBeInstantiatedOnlyOncePerProcess and count > 1:
-            raise ProblemError(f"{d.path.name} can be instantiated only once per process "
-                               f"and numba runs {count} threads; set NUMBA_NUM_THREADS=1")
+        if os.name != "posix":
+            raise ProblemError(f"{d.path.name}: FMUs are loaded on POSIX systems only (the "
+                               "rhs serialises its FMI calls with a POSIX mutex)")
         self._directory = tempfile.mkdtemp(prefix="arso-fmu-")
         atexit.register(shutil.rmtree, self._directory, ignore_errors=True)
         extract(str(d.path), self._directory)
-        self._fmus = []
+        # Kept: the instance's callbacks and library must outlive it.
+        self._fmu = FMU2Model(guid=d.model.guid, unzipDirectory=self._directory,
+                              modelIdentifier=d.identifier, instanceName="arso-bench")
         try:
-            for k in range(count):
-                fmu = FMU2Model(guid=d.model.guid, unzipDirectory=self._directory,
-                                modelIdentifier=d.identifier, instanceName=f"arso{k}")
-                self._fmus.append(fmu)  # kept: its callbacks must outlive the instance
-                _initialise(fmu, d)
+            _initialise(self._fmu, d)
         except Exception as exc:
             raise ProblemError(f"{d.path.name} failed to initialise: "
                                f"{_first_line(exc)}") from None
         n = len(d.states)
         x = (ctypes.c_double * n)()
-        self._fmus[0].getContinuousStates(x, n)
+        self._fmu.getContinuousStates(x, n)
         self.x0 = tuple(float(v) for v in x)
-        self.rhs = _rhs(self._fmus, len(d.states), [v.reference for v in d.inputs])
+        self.rhs = _rhs(self._fmu, n, [v.reference for v in d.inputs])
 
 
 def _initialise(fmu, d: Description) -> None:
@@ -145,24 +149,33 @@ def _floats_compiled(values, n):
     return copy
 
 
-def _rhs(fmus, n: int, references: list[int]):
-    def function(name, *argtypes):
-        # dll[name] makes a new function object, leaving fmpy's own (with its argtypes) alone.
-        f = fmus[0].dll[name]
+def _rhs(fmu, n: int, references: list[int]):
+    pointer, size = ctypes.c_void_p, ctypes.c_size_t
+
+    def function(library, name, *argtypes):
+        # library[name] makes a new function object, leaving fmpy's own (and its argtypes)
+        # alone.
+        f = library[name]
         f.argtypes, f.restype = list(argtypes), ctypes.c_int
         return f
 
-    pointer, size = ctypes.c_void_p, ctypes.c_size_t
+    libc = ctypes.CDLL(None)  # the process's own symbols, the C library's among them
+    mutex = ctypes.create_string_buffer(MUTEX_BYTES)
+    if function(libc, "pthread_mutex_init", pointer, pointer)(mutex, None) != 0:
+        raise ProblemError("cannot make the mutex that serialises the FMU's calls")
     namespace = dict(
-        np=np, numba=numba, floats=floats, FMI2_WARNING=FMI2_WARNING,
-        components=np.array([ctypes.cast(f.component, ctypes.c_void_p).value for f in fmus],
-                            dtype=np.uintp),
+        np=np, floats=floats, FMI2_WARNING=FMI2_WARNING,
+        component=ctypes.cast(fmu.component, ctypes.c_void_p).value,
+        mutex=ctypes.addressof(mutex),
+        lock=function(libc, "pthread_mutex_lock", pointer),
+        unlock=function(libc, "pthread_mutex_unlock", pointer),
         references=np.array(references, dtype=np.uint32),
-        set_states=function("fmi2SetContinuousStates", pointer, pointer, size),
-        set_real=function("fmi2SetReal", pointer, pointer, size, pointer),
-        get_derivatives=function("fmi2GetDerivatives", pointer, pointer, size),
-        # Held so that the instances live as long as the rhs that points into them.
-        _fmus=fmus, __name__=__name__)
+        set_states=function(fmu.dll, "fmi2SetContinuousStates", pointer, pointer, size),
+        set_real=function(fmu.dll, "fmi2SetReal", pointer, pointer, size, pointer),
+        get_derivatives=function(fmu.dll, "fmi2GetDerivatives", pointer, pointer, size),
+        # Held so that the instance and the mutex live as long as the rhs that points at
+        # them.
+        _held=(fmu, mutex), __name__=__name__)
     r = len(references)
     source = _SOURCE.format(
         n=n, r=r, result=", ".join(f"out[{i}]" for i in range(n)))
