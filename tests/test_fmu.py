@@ -194,6 +194,18 @@ def test_a_gradient_method_is_refused_in_one_line(fmus):
     assert len(errors) == 1 and "exact gradients" in errors[0]
 
 
+def test_export_writes_the_operator_without_a_c_model_and_stability_is_refused(fmus,
+                                                                              tmp_path):
+    spec = f"fmu:{fmus['vanderpol']}"
+    r = in_process("export", "--problem", spec, "--operator", "ab2", "--out", str(tmp_path))
+    assert r.returncode == 0, r.stderr
+    assert (tmp_path / "operator.json").is_file() and (tmp_path / "arso_operator.py").is_file()
+    assert not (tmp_path / "arso_rhs.c").exists() and "no C model" in r.stdout
+    r = in_process("stability", "--problem", spec, "--operator", "ab2")
+    errors = [line for line in said(r.stderr) if "error" in line]
+    assert r.returncode == 2 and len(errors) == 1 and "linearisation" in errors[0]
+
+
 def test_msd_held_at_the_start_value(fmus):
     p = get_problem(f"fmu:{fmus['msd']}@0.05")
     assert p.inputs == ("F",) and p.jumps == () and p.horizon == 10.0 and p.T == 0.05
