@@ -115,10 +115,15 @@ def test_the_rhs_is_the_fmus_c_code(fmus):
         p.rhs((np.zeros(3), np.zeros(3)), u)
 
 
-def test_an_fmi_error_gives_nan_derivatives(fmus):
-    """vanderpol.fmu's fmi2GetDerivatives fails beyond |y| = 5, its declared range."""
+def test_an_fmi_error_gives_nan_derivatives(fmus, capsys):
+    """vanderpol.fmu's fmi2GetDerivatives fails beyond |y| = 5, its declared range, and
+    logs why."""
     p = get_problem(f"fmu:{fmus['vanderpol']}")
+    capsys.readouterr()
     assert np.isnan(p.rhs((5.5, 0.0), (0.0,))).all()
+    printed = capsys.readouterr()
+    assert printed.out == ""
+    assert printed.err == "arso-bench: vanderpol.fmu: error: the model is not valid at x[0] = 5.5\n"
     assert p.rhs((-5.0, 0.0), (0.0,)) == (0.0, 5.0)  # on the boundary, inside the range
     compiled = grid(p).kernels.rhs
     assert np.isnan(compiled(np.array([5.5, 0.0]), np.array([0.0]))).all()

@@ -24,7 +24,9 @@ its event iteration (``fmi2NewDiscreteStates`` until it asks for no more) and pu
 continuous-time mode, where it stays: the rhs never sets the time, handles no events and
 never calls ``fmi2CompletedIntegratorStep`` (ours; the problem contract's rhs(x, u) has no
 time, see :mod:`arso_bench.problem`). A call whose FMI status is an error returns NaN
-derivatives, which abort the trial (J = +inf).
+derivatives, which abort the trial (J = +inf). The FMU's log messages go to stderr, one
+line each (fmpy's default logger prints them on stdout, where they would corrupt a
+command's ``--json``).
 
 References
 ----------
@@ -38,6 +40,7 @@ import atexit
 import ctypes
 import os
 import shutil
+import sys
 import tempfile
 
 import numpy as np
@@ -47,6 +50,7 @@ from ..problem import ProblemError
 from .description import Description
 
 FMI2_WARNING = 1  # fmi2Status: fmi2OK = 0, fmi2Warning = 1, then the errors
+LEVELS = ("ok", "warning", "discard", "error", "fatal", "pending")  # fmi2Status, in order
 # Room for a pthread_mutex_t: 40 bytes on Linux x86-64, 64 on macOS (ours, with margin).
 MUTEX_BYTES = 128
 # How the rhs is written for n states and r inputs: a tuple of n derivatives with constant
@@ -96,10 +100,11 @@ class Instances:
         atexit.register(shutil.rmtree, self._directory, ignore_errors=True)
         extract(str(d.path), self._directory)
         # Kept: the instance's callbacks and library must outlive it.
+        self._callbacks = _callbacks()
         self._fmu = FMU2Model(guid=d.model.guid, unzipDirectory=self._directory,
-                              modelIdentifier=d.identifier, instanceName="arso-bench")
+                              modelIdentifier=d.identifier, instanceName=d.path.name)
         try:
-            _initialise(self._fmu, d)
+            _initialise(self._fmu, d, self._callbacks)
         except Exception as exc:
             raise ProblemError(f"{d.path.name} failed to initialise: "
                                f"{_first_line(exc)}") from None
@@ -110,8 +115,32 @@ class Instances:
         self.rhs = _rhs(self._fmu, n, [v.reference for v in d.inputs])
 
 
-def _initialise(fmu, d: Description) -> None:
-    fmu.instantiate()
+def _callbacks():
+    """fmpy's default callbacks with a logger that writes to stderr.
+
+    fmpy's proxy, which formats the message, keeps one Python logger per process (the last
+    one given): so the line names the instance, which is named after its file, not a label
+    of the logger's own.
+    """
+    from fmpy.fmi2 import defaultCallbacks, fmi2CallbackFunctions, fmi2CallbackLoggerTYPE
+    from fmpy.logging import addLoggerProxy
+
+    def log(environment, instance, status, category, message):
+        level = LEVELS[status] if 0 <= status < len(LEVELS) else str(status)
+        print(f"arso-bench: {instance.decode('utf-8', 'replace')}: {level}: "
+              f"{message.decode('utf-8', 'replace')}", file=sys.stderr)
+
+    callbacks = fmi2CallbackFunctions()
+    callbacks.logger = fmi2CallbackLoggerTYPE(log)
+    callbacks.allocateMemory = defaultCallbacks.allocateMemory
+    callbacks.freeMemory = defaultCallbacks.freeMemory
+    # The proxy formats the message's variadic arguments, which ctypes cannot pass.
+    addLoggerProxy(ctypes.byref(callbacks))
+    return callbacks
+
+
+def _initialise(fmu, d: Description, callbacks) -> None:
+    fmu.instantiate(callbacks=callbacks)
     fmu.setupExperiment(startTime=d.start_time)
     fmu.enterInitializationMode()
     fmu.exitInitializationMode()
@@ -174,7 +203,7 @@ def _rhs(fmu, n: int, references: list[int]):
         set_real=function(fmu.dll, "fmi2SetReal", pointer, pointer, size, pointer),
         get_derivatives=function(fmu.dll, "fmi2GetDerivatives", pointer, pointer, size),
         # Held so that the instance and the mutex live as long as the rhs that points at
-        # them.
+        # them (the instance holds its callbacks).
         _held=(fmu, mutex), __name__=__name__)
     r = len(references)
     source = _SOURCE.format(

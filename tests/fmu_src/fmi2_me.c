@@ -4,8 +4,8 @@
    Real variables, value references 0 .. N_REALS-1), N_STATES, the value references STATES[]
    and DERIVATIVES[], the start values START[] and derivatives(r), which writes the
    derivatives into r from the other entries of r and returns 0, or 1 where the model is
-   not valid (fmi2GetDerivatives then returns fmi2Error, as a failed assert would). Everything that is not a Real is refused:
-   these models have none. Written for the tests of arso_bench.fmu, after the FMI 2.0
+   not valid (fmi2GetDerivatives then logs it and returns fmi2Error, as a failed assert
+   would). Everything that is not a Real is refused: these models have none. Written for the tests of arso_bench.fmu, after the FMI 2.0
    standard (Modelica Association, FMI 2.0.4, sections 2.1 and 3.2). */
 #include <stdlib.h>
 #include <string.h>
@@ -15,6 +15,8 @@
 typedef struct {
     fmi2Real r[N_REALS];
     fmi2Real time;
+    const fmi2CallbackFunctions *functions;
+    char name[64];
 } Instance;
 
 static const char *TYPES_PLATFORM = fmi2TypesPlatform;
@@ -33,7 +35,10 @@ fmi2Component fmi2Instantiate(fmi2String name, fmi2Type type, fmi2String guid,
     Instance *m;
     if (type != fmi2ModelExchange || guid == NULL || strcmp(guid, MODEL_GUID) != 0) return NULL;
     m = calloc(1, sizeof(Instance));
-    if (m != NULL) memcpy(m->r, START, sizeof(m->r));
+    if (m == NULL) return NULL;
+    memcpy(m->r, START, sizeof(m->r));
+    m->functions = f;
+    strncpy(m->name, name != NULL ? name : "", sizeof(m->name) - 1);
     return m;
 }
 
@@ -132,7 +137,12 @@ fmi2Status fmi2GetDerivatives(fmi2Component c, fmi2Real dx[], size_t n)
     Instance *m = c;
     size_t i;
     if (n != N_STATES) return fmi2Error;
-    if (derivatives(m->r) != 0) return fmi2Error;
+    if (derivatives(m->r) != 0) {
+        m->functions->logger(m->functions->componentEnvironment, m->name, fmi2Error,
+                             "logStatusError", "the model is not valid at x[0] = %g",
+                             m->r[STATES[0]]);
+        return fmi2Error;
+    }
     for (i = 0; i < n; i++) dx[i] = m->r[DERIVATIVES[i]];
     return fmi2OK;
 }
