@@ -5,8 +5,9 @@
    and DERIVATIVES[], the start values START[] and derivatives(r), which writes the
    derivatives into r from the other entries of r and returns 0, or 1 where the model is
    not valid (fmi2GetDerivatives then logs it and returns fmi2Error, as a failed assert
-   would). Everything that is not a Real is refused: these models have none. Written for the tests of arso_bench.fmu, after the FMI 2.0
-   standard (Modelica Association, FMI 2.0.4, sections 2.1 and 3.2). */
+   would). Everything that is not a Real is refused: these models have none. Written for
+   the tests of arso_bench.fmu, after the FMI 2.0 standard (Modelica Association, FMI
+   2.0.4, sections 2.1 and 3.2). */
 #include <stdlib.h>
 #include <string.h>
 #include "fmi2Functions.h"
