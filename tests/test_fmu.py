@@ -322,12 +322,17 @@ def bad(fmus, tmp_path_factory):
                                  "no column for the FMU's input 'F'"),
         "no stepSize": (f"fmu:{fmus['msd']}", "no DefaultExperiment stepSize"),
         "unknown option": (f"fmu:{fmus['vanderpol']}:input=x", "unknown option 'input=x'"),
+        "a period off the horizon": (f"fmu:{fmus['vanderpol']}@0.7",
+                                     "T = 0.7 does not divide the horizon 15"),
+        "a negative horizon": (f"fmu:{fmus['vanderpol']}:horizon=-2",
+                               "the horizon must be positive, got -2 s"),
     }
 
 
 @pytest.mark.parametrize("case", ["missing file", "not an FMU", "co-simulation only", "FMI 3.0",
                                   "no continuous states", "CSV missing an input", "no stepSize",
-                                  "unknown option"])
+                                  "unknown option", "a period off the horizon",
+                                  "a negative horizon"])
 @pytest.mark.parametrize("command", ["evaluate", "simulate"])
 def test_bad_input_is_one_line_and_status_2(bad, case, command):
     spec, says = bad[case]

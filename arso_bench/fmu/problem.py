@@ -19,9 +19,10 @@ One FMU file is loaded once per process and path (its instances are shared by it
 """
 from __future__ import annotations
 
+import math
 import os
 
-from ..problem import Problem, ProblemError, State
+from ..problem import Problem, ProblemError, State, periods
 from .description import Description, describe
 from .held import read_held
 from .instances import Instances
@@ -55,9 +56,11 @@ def fmu_problem(spec: str, T: float | None = None) -> Problem:
     else:
         raise ProblemError(f"{path} gives no DefaultExperiment stopTime: name the run's "
                            f"length, fmu:{spec}:horizon=SECONDS")
+    for what, value in (("the period T", T), ("the horizon", horizon)):
+        if not (math.isfinite(value) and value > 0):
+            raise ProblemError(f"{path}: {what} must be positive, got {value:g} s")
+    M = periods(f"fmu:{spec}", T, horizon)  # before the CSV, which needs M rows
     names = tuple(v.name for v in d.inputs) or (PLACEHOLDER,)
-    # The Problem checks T and the horizon again; the CSV needs M first.
-    M = round(horizon / T) if T > 0 and horizon > 0 else 0
     if "csv" in options:
         if not d.inputs:
             raise ProblemError(f"{path} has no real inputs for csv= to give")
