@@ -3,7 +3,7 @@
 - States: the FMU's continuous states (``ModelStructure/Derivatives``), named and with units
   as the model description gives them; a state's ``min`` and ``max``, where given, are its
   abort bounds (ours). x0: the states after the FMU's initialisation from its start values
-  (:class:`.instances.Instances`). A state's ``nominal`` is kept in the summary only: the
+  (:class:`.instance.Instance`). A state's ``nominal`` is kept in the summary only: the
   score is scale-free already (each J_i is divided by forward difference's J_i, see
   :mod:`arso_bench.scoring`), so no state scale enters it.
 - Inputs: the real variables of causality "input", held at their start values, or read from
@@ -15,7 +15,8 @@
 - The RK4 reference runs on the same rhs, the FMU's C code, at T / 10 (the project's
   default, after the paper's T / 10).
 
-One FMU file is loaded once per process and path (its instances are shared by its problems).
+One FMU file is loaded once per process and path: its one FMI instance serves all its
+problems.
 """
 from __future__ import annotations
 
@@ -25,10 +26,10 @@ import os
 from ..problem import Problem, ProblemError, State, periods
 from .description import Description, describe
 from .held import read_held
-from .instances import Instances
+from .instance import Instance
 
 PLACEHOLDER = "none"
-_loaded: dict[tuple, tuple[Description, Instances]] = {}
+_loaded: dict[tuple, tuple[Description, Instance]] = {}
 
 
 def fmu_problem(spec: str, T: float | None = None) -> Problem:
@@ -42,7 +43,7 @@ def fmu_problem(spec: str, T: float | None = None) -> Problem:
         The period from ``@T``; None for the DefaultExperiment's ``stepSize``.
     """
     path, options = _options(spec)
-    description, instances = _load(path)
+    description, instance = _load(path)
     d = description
     if T is None:
         if d.step_size is None:
@@ -71,8 +72,8 @@ def fmu_problem(spec: str, T: float | None = None) -> Problem:
     states = tuple(State(v.name, v.unit, v.bound) for v in d.states)
     nominal = ", ".join(f"{v.name} {v.nominal:g}" for v in d.states)
     return Problem(
-        name=f"fmu:{spec}", states=states, rhs=instances.rhs, control=control,
-        x0=instances.x0, T=T, horizon=horizon, ref_substeps=10, inputs=names,
+        name=f"fmu:{spec}", states=states, rhs=instance.rhs, control=control,
+        x0=instance.x0, T=T, horizon=horizon, ref_substeps=10, inputs=names,
         summary=f"FMU {d.model.modelName} ({d.path.name}), nominal {nominal}",
         citation=str(d.path), variant=options.get("csv", "start values"), jumps=jumps)
 
@@ -91,12 +92,12 @@ def _options(spec: str) -> tuple[str, dict[str, str]]:
     return path, options
 
 
-def _load(path: str) -> tuple[Description, Instances]:
+def _load(path: str) -> tuple[Description, Instance]:
     d = describe(path)
     stat = os.stat(d.path)
     key = (d.path, stat.st_mtime_ns, stat.st_size)
     if key not in _loaded:
-        _loaded[key] = d, Instances(d)
+        _loaded[key] = d, Instance(d)
     return _loaded[key]
 
 

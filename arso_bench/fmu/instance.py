@@ -71,8 +71,8 @@ def rhs(x, u):
 """
 
 
-class Instances:
-    """The FMU's binary, loaded once, and one initialised instance.
+class Instance:
+    """The FMU's binary, loaded once, and one initialised FMI instance.
 
     Parameters
     ----------
