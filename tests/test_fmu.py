@@ -111,6 +111,9 @@ def test_the_rhs_is_the_fmus_c_code(fmus):
     compiled = validate(p)  # the load-time check: no symbolic and no batched path
     assert not compiled.symbolic and not compiled.batched
     assert "compiled C code" in compiled.reason
+    assert compiled.reason.endswith("; tune it with a derivative-free method (nelder-mead, arso, "
+                                    "...), or write the model as a Python problem for gradients "
+                                    "and the linearisation (docs/fmu.md)")
     with pytest.raises(TypeError, match="compiled C code"):
         p.rhs((np.zeros(3), np.zeros(3)), u)
 

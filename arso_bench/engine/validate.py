@@ -20,6 +20,8 @@ is kept in the cache directory (``values/validation-<digest>.json``, ours), keye
 with everything it reads, the points and the Python values there, the check's own code and
 constants, :mod:`.symbolic`'s source and the versions of Python, numpy and CasADi: a
 problem is so checked once per machine, and CasADi is not imported to read the verdict.
+An rhs that can never trace, as an FMU's (:mod:`arso_bench.fmu`), gives the advice that
+ends the line as its attribute ``advice`` (ours).
 
 :func:`check_compiled`, at the same points, requires the numba-compiled rhs to equal the
 Python one (VALUE_RTOL), since every J comes from it; it runs before the first J of a run,
@@ -198,7 +200,7 @@ def _validate(problem: Problem, X, U, F, t) -> Validation:
         symbolic, sym_reason, sym_error, jac_error = _symbolic(problem, X, U, F, t)
     reason = sym_reason or batch_reason  # the first names the graver loss
     if reason:
-        reason = f"{problem.name}: {reason}; {FIX}"
+        reason = f"{problem.name}: {reason}; {getattr(problem.rhs, 'advice', FIX)}"
     return Validation(symbolic, batched, reason, sym_error, jac_error, t,
                       time.perf_counter() - t0)
 

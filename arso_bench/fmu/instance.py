@@ -50,6 +50,8 @@ from ..problem import ProblemError
 from .description import Description
 
 FMI2_WARNING = 1  # fmi2Status: fmi2OK = 0, fmi2Warning = 1, then the errors
+ADVICE = ("tune it with a derivative-free method (nelder-mead, arso, ...), or write the model "
+          "as a Python problem for gradients and the linearisation (docs/fmu.md)")
 LEVELS = ("ok", "warning", "discard", "error", "fatal", "pending")  # fmi2Status, in order
 # Room for a pthread_mutex_t: 40 bytes on Linux x86-64, 64 on macOS (ours, with margin).
 MUTEX_BYTES = 128
@@ -209,7 +211,9 @@ def _rhs(fmu, n: int, references: list[int]):
     source = _SOURCE.format(
         n=n, r=r, result=", ".join(f"out[{i}]" for i in range(n)))
     exec(compile(source, "<fmu rhs>", "exec"), namespace)
-    return namespace["rhs"]
+    rhs = namespace["rhs"]
+    rhs.advice = ADVICE  # the load-time check's advice, in place of rewriting the rhs
+    return rhs
 
 
 def _first_line(exc: Exception) -> str:
