@@ -181,12 +181,16 @@ def test_nelder_mead_finds_the_same_lambdas(fmus):
 
 
 def test_optimize_on_the_command_line(fmus):
+    """The same run given its start and family, which the command would otherwise choose."""
     r = in_process("optimize", "--problem", f"fmu:{fmus['vanderpol']}", "--optimizer",
-                   "nelder-mead", "--params", "2", "--seed", "3", "--budget", "300", "--json")
+                   "nelder-mead", "--params", "2", "--seed", "3", "--budget", "300",
+                   "--start", "1,0", "--family", "free", "--json")
     assert r.returncode == 0, r.stderr
     lambdas = json.loads(r.stdout)["lambdas"]
-    b = optimize(vanderpol_unforced(), "nelder-mead", 2, seed=3, budget=300)
+    b = optimize(vanderpol_unforced(), "nelder-mead", 2, seed=3, budget=300, start=[1.0, 0.0],
+                 family="free")
     np.testing.assert_allclose(lambdas, b.lambdas, rtol=0, atol=1e-6)
+    assert not np.allclose(b.lambdas, [1.0, 0.0])
 
 
 def test_a_gradient_method_is_refused_in_one_line(fmus):
