@@ -193,6 +193,20 @@ def test_optimize_on_the_command_line(fmus):
     assert not np.allclose(b.lambdas, [1.0, 0.0])
 
 
+def test_a_sweep_of_an_fmu_named_by_its_path(fmus, tmp_path):
+    """``run`` on ``fmu:DIR/NAME.fmu``: the workers load the FMU, the report's figures are
+    named after the problem with its path's separators replaced."""
+    store = tmp_path / "store"
+    r = in_a_process("run", "--optimizers", "nelder-mead", "--problems",
+                     f"fmu:{fmus['vanderpol']}", "--params", "2", "--seeds", "2", "--budget",
+                     "200", "--jobs", "1", "--quiet", "--out", str(store))
+    assert r.returncode == 0, r.stderr
+    records = [json.loads(line) for line in (store / "runs.jsonl").read_text().splitlines()]
+    assert len(records) == 2 and all(r["score"] < 0 for r in records)
+    figures = sorted(p.name for p in (store / "figures").iterdir())
+    assert f"fmu-{str(fmus['vanderpol']).replace('/', '-')}-convergence.png" in figures
+
+
 def test_a_gradient_method_is_refused_in_one_line(fmus):
     p = get_problem(f"fmu:{fmus['vanderpol']}")
     with pytest.raises(ProblemError, match=r"lbfgsb \(exact gradients\) is unavailable: .*"

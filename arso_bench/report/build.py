@@ -25,7 +25,8 @@ FIGURES = (("convergence", "best score so far against evaluations"),
 
 
 def slug(problem: str) -> str:
-    return problem.replace(":", "-")
+    """The problem's name as part of a file name: an FMU problem names a path."""
+    return problem.replace(":", "-").replace("/", "-").replace("\\", "-")
 
 
 def build(directory, jobs: int | None = None) -> dict:
