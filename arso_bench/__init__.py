@@ -30,7 +30,7 @@ Layers, lowest first (each imports only from those below it; ``pyproject.toml``'
 import-linter contracts enforce it): the model (``problem_cache``, ``problem``,
 ``operators``, ``family``, ``inputs``, ``suites``, ``plugins``, ``version``) -> ``engine``
 -> ``scoring`` -> ``linear`` -> ``objective`` -> ``optimizer`` -> ``registry`` -> ``api``
--> ``analysis`` | ``harness`` -> ``report`` -> ``export`` -> ``cli``.
+-> ``analysis`` | ``harness`` -> ``export`` -> ``report`` -> ``formats`` -> ``cli``.
 """
 from .api import optimize, performance_index, reference, simulate
 from .family import Family, get_family

@@ -12,9 +12,9 @@ import warnings
 import numpy as np
 import pytest
 
-from arso_bench.export.best_so_far import f_of, instances, points, runs
-from arso_bench.export.coco import LOGGED_FOR_INFINITE, write_coco
-from arso_bench.export.ioh import write_ioh
+from arso_bench.formats.best_so_far import f_of, instances, points, runs
+from arso_bench.formats.coco import LOGGED_FOR_INFINITE, write_coco
+from arso_bench.formats.ioh import write_ioh
 from arso_bench.harness.store import Store
 from arso_bench.report import ert
 from arso_bench.report.cells import best_scores

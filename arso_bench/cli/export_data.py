@@ -31,9 +31,9 @@ def run(args) -> int:
     except StoreError as exc:
         raise parse.UsageError(str(exc)) from None
     if args.format == "coco":
-        from ..export.coco import write_coco as write
+        from ..formats.coco import write_coco as write
     else:
-        from ..export.ioh import write_ioh as write
+        from ..formats.ioh import write_ioh as write
     try:
         done = write(store.records, store.traces, args.out)
     except OSError as exc:

@@ -7,9 +7,11 @@ problem now and those of AB-N and RK4, their largest stable T and their stabilit
 the run (:mod:`arso_bench.analysis.operator_card`). The figures are computed from the
 problem's plugin, which must be installed; the section says so where one is not.
 
-Ours: the exported C's cost per step, which ``operator`` measures, is left out here. It
-needs the export layer, above the report's, and a C compiler, and costs about two seconds of
-compiling and timing per operator the first time.
+Ours: the exported C's cost per step, which ``operator`` measures
+(:func:`arso_bench.export.c_timing.c_timing`), is left out here: it needs a C compiler and
+costs about two seconds of compiling and timing per operator the first time on a machine,
+minutes for a suite's report, and a lambda-operator of N steps compiles to the code of AB-N
+with other constants, so its cost per step is AB-N's to within the timing's noise.
 """
 from __future__ import annotations
 
