@@ -132,6 +132,13 @@ def test_bad_starts_and_operator_files_are_one_line(tmp_path):
         _refused(in_process(command, "--problem", "aircraft6", "--operator", "no-such-op"),
                  "no-such-op", "operator.json")
     _refused(in_process("evaluate", "--problem", "aircraft6", "--operators", str(bad)), str(bad))
+    missing = tmp_path / "missing" / "operator.json"
+    for command in ("simulate", "export", "operator"):  # without --problem and with it
+        out = ["--out", str(tmp_path / "o")] if command == "export" else []
+        _refused(in_process(command, "--operator", str(missing), *out),
+                 f"cannot read {missing}", "No such file")
+        _refused(in_process(command, "--problem", "aircraft6", "--operator", str(missing), *out),
+                 f"cannot read {missing}")
     _refused(in_process("dynamic-errors", "--operators", f"ab2,{text}"), str(text), "not JSON")
 
 

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import json
 import math
+import os
 import sys
 from pathlib import Path
 
@@ -78,8 +79,10 @@ def chosen_operator(args, family: str | None = None) -> tuple[str, str, tuple[fl
 
 def is_card(name: str | None) -> bool:
     """Whether ``name`` (an --operator value) is to be read as an operator card: it is no
-    operator's name and names a file."""
-    return name is not None and name not in OPERATORS and Path(name).is_file()
+    operator's name and names a file, or looks like a path (a missing file is then refused
+    as a file, not as an unknown operator)."""
+    return name is not None and name not in OPERATORS and (
+        Path(name).is_file() or name.endswith(".json") or "/" in name or os.sep in name)
 
 
 def read_card(path: str) -> dict:
