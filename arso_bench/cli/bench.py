@@ -4,19 +4,23 @@ from __future__ import annotations
 import json
 import tempfile
 import time
+from pathlib import Path
 
 import numpy as np
 
+from ..engine.memo import write_atomically
 from ..engine.naive import naive_J
 from ..engine.simulation import grid, performance_index
 from ..harness.costs import timed_us
 from ..harness.executors import environment
+from ..harness.machine import machine
 from ..harness.overhead import PEERS, overhead
 from ..plugins import PluginError
 from ..registry import get_problem, list_optimizers
 from ..api import optimize
 from ..operators import adams_bashforth
 from . import parse
+from .bench_layout import goals, layout_figures, layout_lines, met
 from .family_arg import add_family_argument, family_for
 from .parse import name, one_param
 from .table import render
@@ -45,6 +49,9 @@ def add_arguments(parser):
                              f"({', '.join(PEERS)}) for EVALUATIONS evaluations (default "
                              f"{PEER_EVALUATIONS}) and time its own work per evaluation")
     parser.add_argument("--json", action="store_true", help="print one JSON object")
+    parser.add_argument("--out", type=parse.file_to_write("bench file", (".json",)),
+                        metavar="FILE", help="also write every figure, with the machine "
+                                             "they were measured on, to FILE (JSON)")
 
 
 def cache_seconds(problem) -> tuple[float, float]:
@@ -110,6 +117,8 @@ def run(args) -> int:
     }
     from ..harness.costs import call_times_us
 
+    figures.update(layout_figures(problem, lam, batch, figures["compiled_us"]))
+
     value_us, gradient_us, hessian_us = call_times_us(problem, N)
     figures["gradient_values"] = gradient_us / value_us
     figures["hessian_values"] = hessian_us / value_us
@@ -130,7 +139,11 @@ def run(args) -> int:
         figures["peer_evaluations"] = args.peers
         figures["peers"], figures["peers_missing"] = peer_overheads(problem, N, args.peers)
     out = {"problem": problem.name, "n_states": problem.n, "N": N, "steps": problem.M,
-           "batch": BATCH, "family": family.name, **figures}
+           "batch": BATCH, "family": family.name, **figures,
+           "goals": goals(figures["threads"]), "goals_met": met(figures)}
+    if args.out:
+        write_atomically(Path(args.out), json.dumps({**out, "machine": machine()}, indent=1)
+                         + "\n")
     if args.json:
         print(json.dumps(out))
         return 0
@@ -141,6 +154,7 @@ def run(args) -> int:
         ["CasADi Function call", f"{figures['casadi_us']:.2f}",
          f"{figures['naive_us'] / figures['casadi_us']:.0f}x"],
         ["naive Python loop of numpy", f"{figures['naive_us']:.1f}", "1x"]]))
+    print("\n".join(layout_lines(figures)))
     print(f"a value with its gradient costs {figures['gradient_values']:.1f} values, with "
           f"gradient and Hessian {figures['hessian_values']:.1f} (the measured cost model; "
           f"counted: 2 and {2 + N})")

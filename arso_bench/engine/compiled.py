@@ -102,5 +102,10 @@ def load(rhs: Callable, n: int, key: str | None, name: str | None = None) -> dic
     f = numba.njit(**RHS_JIT)(rhs)
     module, cached = kernel_cache.load(source(n), key or "uncacheable", {"f": f},
                                        cache=key is not None, label=name, kernels=ANNOUNCED)
-    return dict(rhs=module.xdot, J=module.J, J_batch=module.J_batch,
+
+    def J_batch(lambdas, x0, U, T, ref, lo, hi):
+        # The threads numba runs on now (numba.set_num_threads may change them).
+        return module.J_batch(lambdas, x0, U, T, ref, lo, hi, numba.get_num_threads())
+
+    return dict(rhs=module.xdot, J=module.J, J_batch=J_batch,
                 trajectory=module.trajectory, cached=cached, key=key)

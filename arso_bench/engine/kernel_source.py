@@ -30,13 +30,24 @@ def xdot(x, u):
 
 
 @numba.njit(**JIT)
-def advance(lambdas, x, hist, k, T):
-    """x(k+1) = x(k) + T sum_j lambda_j xdot(k-j), the history a ring buffer of N rows."""
+def ring(k, idx):
+    """idx[j] = the row of xdot(k - j) in the ring buffer of N = idx.size rows.
+
+    Once per step, not once per state: each is an integer division.
+    """
+    N = idx.size
+    for j in range(N):
+        idx[j] = (k - j + N) % N
+
+
+@numba.njit(**JIT)
+def advance(lambdas, x, hist, idx, T):
+    """x(k+1) = x(k) + T sum_j lambda_j xdot(k-j), xdot(k-j) in row idx[j] of ``hist``."""
     N = lambdas.size
     for i in range(n):  # noqa: F821
         acc = 0.0
         for j in range(N):
-            acc += lambdas[j] * hist[(k - j + N) % N, i]
+            acc += lambdas[j] * hist[idx[j], i]
         x[i] += T * acc
 
 
@@ -60,13 +71,105 @@ def start(lambdas, x0, U):
 
 
 @numba.njit(**JIT)
+def swap(a, c, d):
+    """Exchange columns c and d of the 2-D array ``a``."""
+    for i in range(a.shape[0]):
+        a[i, c], a[i, d] = a[i, d], a[i, c]
+
+
+@numba.njit(**JIT)
+def J_block(lambdas, x0, U, T, ref, lo, hi, out):
+    """J of C candidates, lambdas (C, N), into out (C, n): structure of arrays.
+
+    The states are rows and the candidates the contiguous innermost axis, so that the sum
+    over j runs over all live candidates at once; each candidate's own operations are those
+    of the single-candidate loop, in the same order, so its J is the same to the bit (no
+    fastmath: no reassociation, no fused multiply-add). An aborted candidate's column is
+    swapped with the last live one and the live count shrinks (its J is +inf), so that
+    aborted trials cost nothing from their abort on.
+    """
+    C, N = lambdas.shape
+    M = U.shape[0]
+    lam = np.empty((N, C))
+    X = np.empty((n, C))  # noqa: F821
+    hist = np.empty((N, n, C))  # noqa: F821
+    sq = np.zeros((n, C))  # noqa: F821
+    acc = np.empty(C)
+    ok = np.empty(C, dtype=np.bool_)
+    who = np.arange(C)  # who[c]: the row of ``lambdas`` in column c
+    idx = np.empty(N, dtype=np.intp)
+    x = np.empty(n)  # noqa: F821
+    d = np.empty(n)  # noqa: F821
+    derivative(x0, U[0], d)  # derivatives before k = 0 equal xdot(0), the same for all
+    for c in range(C):
+        for j in range(N):
+            lam[j, c] = lambdas[c, j]
+        for i in range(n):  # noqa: F821
+            X[i, c] = x0[i]
+            for j in range(N):
+                hist[j, i, c] = d[i]
+    live = C
+    for k in range(M):
+        ring(k, idx)
+        for i in range(n):  # noqa: F821
+            for c in range(live):
+                acc[c] = 0.0
+            for j in range(N):
+                # Indexed in full, not through a row view: a view in a loop costs a
+                # reference count taken and dropped, which is most of a step at C = 1.
+                r = idx[j]
+                for c in range(live):
+                    acc[c] += lam[j, c] * hist[r, i, c]
+            for c in range(live):
+                X[i, c] += T * acc[c]
+        for c in range(live):
+            ok[c] = True
+        for i in range(n):  # noqa: F821
+            for c in range(live):
+                # Non-finite is an abort whatever the bounds: an overflow passes an
+                # infinite bound.
+                v = X[i, c]
+                ok[c] &= np.isfinite(v) and lo[i] <= v <= hi[i]
+        for c in range(live - 1, -1, -1):  # downwards: column live - 1 is checked already
+            if not ok[c]:
+                out[who[c]] = np.inf
+                live -= 1
+                if c != live:
+                    swap(lam, c, live)
+                    swap(X, c, live)
+                    swap(sq, c, live)
+                    for j in range(N):
+                        swap(hist[j], c, live)
+                    who[c], who[live] = who[live], who[c]
+        if live == 0:
+            return
+        for i in range(n):  # noqa: F821
+            r = ref[k + 1, i]
+            for c in range(live):
+                sq[i, c] += (X[i, c] - r) ** 2
+        if k + 1 < M:
+            r = (k + 1) % N
+            for c in range(live):
+                for i in range(n):  # noqa: F821
+                    x[i] = X[i, c]
+                derivative(x, U[k + 1], d)
+                for i in range(n):  # noqa: F821
+                    hist[r, i, c] = d[i]
+    for c in range(live):
+        for i in range(n):  # noqa: F821
+            out[who[c], i] = np.sqrt(sq[i, c] / M)
+
+
+@numba.njit(**JIT)
 def J(lambdas, x0, U, T, ref, lo, hi):
     M = U.shape[0]
     N = lambdas.size
     x, hist = start(lambdas, x0, U)
+    idx = np.empty(N, dtype=np.intp)
     sq = np.zeros(n)  # noqa: F821
     for k in range(M):
-        advance(lambdas, x, hist, k, T)
+        ring(k, idx)
+        advance(lambdas, x, hist, idx, T)
         if not inside(x, lo, hi):
             return np.full(n, np.inf)  # noqa: F821
         for i in range(n):  # noqa: F821
@@ -76,12 +179,33 @@ def J(lambdas, x0, U, T, ref, lo, hi):
     return np.sqrt(sq / M)
 
 
+# Candidates per block of the batched path (ours): wide enough for the loops over candidates
+# to run in SIMD registers, small enough for a block's history to stay in the L1 cache
+# (N n BLOCK doubles: 6 KB for aircraft12 at N = 1), and 16 blocks to share out in a batch of
+# 1,024. Below NARROW candidates per thread the loops over candidates cost more than they
+# save, and the candidates run one at a time (ours: on aircraft6 one candidate in a block
+# costs about twice the single path, four about the same, eight three quarters).
+BLOCK, NARROW = 64, 6
+
+
 @numba.njit(parallel=True, **JIT)
-def J_batch(lambdas, x0, U, T, ref, lo, hi):
+def J_batch(lambdas, x0, U, T, ref, lo, hi, threads):
+    """J (B, n) of lambdas (B, N) over numba's threads, ``threads`` of them.
+
+    ``threads`` is an argument because numba.get_num_threads() in compiled code reads a
+    dynamic global, which numba refuses to cache.
+    """
     B = lambdas.shape[0]
     out = np.empty((B, n))  # noqa: F821
-    for b in numba.prange(B):
-        out[b] = J(lambdas[b], x0, U, T, ref, lo, hi)
+    # At least one block per thread, so that a small batch still uses every thread.
+    width = min(BLOCK, -(-B // threads))
+    if width < NARROW:
+        for b in numba.prange(B):
+            out[b] = J(lambdas[b], x0, U, T, ref, lo, hi)
+        return out
+    for b in numba.prange(-(-B // width)):
+        first, last = b * width, min(B, (b + 1) * width)
+        J_block(lambdas[first:last], x0, U, T, ref, lo, hi, out[first:last])
     return out
 
 
@@ -91,9 +215,11 @@ def trajectory(lambdas, x0, U, T, lo, hi):
     N = lambdas.size
     X = np.full((M + 1, n), np.nan)  # noqa: F821
     x, hist = start(lambdas, x0, U)
+    idx = np.empty(N, dtype=np.intp)
     X[0] = x
     for k in range(M):
-        advance(lambdas, x, hist, k, T)
+        ring(k, idx)
+        advance(lambdas, x, hist, idx, T)
         if not inside(x, lo, hi):
             return X
         X[k + 1] = x
