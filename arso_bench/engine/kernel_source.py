@@ -9,6 +9,12 @@ caches the functions of that real file (:mod:`.kernel_cache`).
 The kernels return J = +inf in every component as soon as a state leaves its abort bounds or
 turns non-finite: such a trial is aborted, as the paper allows, with no warning and no
 exception (``error_model="numpy"`` makes a division by zero give inf instead of raising).
+
+Two layouts, one arithmetic: ``J`` runs one candidate with its n states contiguous;
+``J_batch`` runs blocks of candidates as structure of arrays (:func:`J_block`). Both compute
+each candidate's J by the same operations in the same order, so the two agree to the bit
+(``tests/test_kernel_identity.py``); ``arso_bench bench`` times both against a plain
+structure-of-arrays kernel (:mod:`.soa_reference`).
 """
 import numba
 import numpy as np
