@@ -13,7 +13,7 @@ from arso_bench.cli.bench_layout import goals, met
 from commands import in_process
 
 TIMES = ("compiled_us", "batched_us", "casadi_us", "naive_us", "soa_us", "soa_one_us",
-         "batched_one_thread_us", "batched_threads_us")
+         "single_us", "batched_one_thread_us", "batched_threads_us")
 RATIOS = ("ratio", "batched_ratio", "gradient_values", "hessian_values", "batched_over_soa",
           "threads_speedup", "single_over_soa_one")
 MACHINE = {"host", "cores", "cpu", "load_average", "python", "platform", "arso-bench", "numba",
@@ -37,7 +37,7 @@ def test_bench_out_writes_what_it_prints_with_the_machine(tmp_path):
     assert written["batched_over_soa"] == written["batched_one_thread_us"] / written["soa_us"]
     assert written["threads_speedup"] == (written["batched_one_thread_us"]
                                           / written["batched_threads_us"])
-    assert written["single_over_soa_one"] == written["compiled_us"] / written["soa_one_us"]
+    assert written["single_over_soa_one"] == written["single_us"] / written["soa_one_us"]
     assert written["goals"] == goals(written["threads"])
     assert written["goals_met"] == met(written)
     assert set(written["machine"]) == MACHINE and written["machine"]["cores"] >= 1

@@ -117,7 +117,7 @@ def run(args) -> int:
     }
     from ..harness.costs import call_times_us
 
-    figures.update(layout_figures(problem, lam, batch, figures["compiled_us"]))
+    figures.update(layout_figures(problem, lam, batch))
 
     value_us, gradient_us, hessian_us = call_times_us(problem, N)
     figures["gradient_values"] = gradient_us / value_us
