@@ -21,7 +21,7 @@ from arso_bench.engine.soa_reference import soa_J
 PROBLEMS = ["aircraft6", "vanderpol", pytest.param("aircraft12", marks=pytest.mark.slow),
             pytest.param("cartpole", marks=pytest.mark.slow)]
 # A batch of 3 runs one candidate at a time, 24 in blocks of 12 on two threads, 200 in
-# blocks of 64 and one of 8 (compiled.py's kernel source: BLOCK, NARROW).
+# blocks of 64 and one of 8 (BLOCK and NARROW of arso_bench/engine/kernel_source.py).
 SIZES = (3, 24, 200)
 
 
