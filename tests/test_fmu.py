@@ -220,6 +220,13 @@ def test_a_gradient_method_is_refused_in_one_line(fmus):
     assert len(errors) == 1 and "exact gradients" in errors[0]
 
 
+def test_bench_is_refused_in_one_line(fmus):
+    r = in_process("bench", "--problem", f"fmu:{fmus['vanderpol']}")
+    errors = [line for line in said(r.stderr) if "error" in line]
+    assert r.returncode == 2 and len(errors) == 1, r.stderr
+    assert "symbolic path" in errors[0] and "evaluate or optimize" in errors[0]
+
+
 def test_export_writes_the_operator_without_a_c_model_and_stability_is_refused(fmus,
                                                                               tmp_path):
     spec = f"fmu:{fmus['vanderpol']}"

@@ -11,6 +11,7 @@ import numpy as np
 from ..engine.memo import write_atomically
 from ..engine.naive import naive_J
 from ..engine.simulation import grid, performance_index
+from ..engine.validate import validate
 from ..harness.costs import timed_us
 from ..harness.executors import environment
 from ..harness.machine import machine
@@ -104,6 +105,11 @@ def run(args) -> int:
     N = args.params
     family = family_for(args.family, N)
     problem = get_problem(args.problem)
+    traced = validate(problem)
+    if not traced.symbolic:  # an FMU's rhs, say: no CasADi path to time, no derivatives
+        raise parse.UsageError(f"bench times the symbolic path and the derivatives too, which "
+                               f"{problem.name} has not: {traced.reason}; time its value "
+                               "path with evaluate or optimize")
     lam = np.zeros(N)
     lam[:min(N, 2)] = adams_bashforth(min(N, 2))
     rng = np.random.default_rng(0)
