@@ -346,7 +346,7 @@ def in_process(argv, capsys):
 
 
 def test_the_cases_counted_in_the_readme():
-    assert (len(CASES), len(GENERATED)) == (41, 733)
+    assert (len(CASES), len(GENERATED)) == (41, 738)
 
 
 def test_every_option_declares_its_kind():
