@@ -35,6 +35,7 @@ def test_a_failing_figure_is_raised(tmp_path):
         easel.draw([(_pid, tmp_path / "a.txt"), (_fails, tmp_path / "b.png")], jobs=2)
 
 
+@pytest.mark.slow  # two reports of the small sweep
 def test_parallel_figures_are_the_serial_ones(local_store, tmp_path):
     stores = []
     for jobs in (1, 2):

@@ -142,6 +142,7 @@ def test_vanderpol_equals_the_builtin(fmus, name):
     np.testing.assert_allclose(Jp, Jq, rtol=1e-9, atol=0)
 
 
+@pytest.mark.slow  # seconds of compiling: an FMU's kernels are not cached
 def test_the_batched_kernel_serialises_the_fmus_calls(fmus):
     """Candidates run on numba's threads at once through one FMI instance: calls that
     interleaved would mix their states."""
@@ -193,6 +194,7 @@ def test_optimize_on_the_command_line(fmus):
     assert not np.allclose(b.lambdas, [1.0, 0.0])
 
 
+@pytest.mark.slow  # seconds of compiling: an FMU's kernels are not cached
 def test_a_sweep_of_an_fmu_named_by_its_path(fmus, tmp_path):
     """``run`` on ``fmu:DIR/NAME.fmu``: the workers load the FMU, the report's figures are
     named after the problem with its path's separators replaced."""

@@ -17,8 +17,9 @@ from arso_bench.engine import compiled
 from arso_bench.engine.simulation import grid
 from arso_bench.engine.soa_reference import soa_J
 
-# aircraft12 and cartpole compile slowly: the slow tier.
-PROBLEMS = ["aircraft6", "vanderpol", pytest.param("aircraft12", marks=pytest.mark.slow),
+# One problem in the fast tier; the others compile and run slowly: the slow tier.
+PROBLEMS = ["aircraft6", pytest.param("vanderpol", marks=pytest.mark.slow),
+            pytest.param("aircraft12", marks=pytest.mark.slow),
             pytest.param("cartpole", marks=pytest.mark.slow)]
 # A batch of 3 runs one candidate at a time, 24 in blocks of 12 on two threads, 200 in
 # blocks of 64 and one of 8 (BLOCK and NARROW of arso_bench/engine/kernel_source.py).
