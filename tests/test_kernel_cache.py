@@ -143,6 +143,41 @@ def test_second_process_loads_and_an_edited_constant_gives_a_new_J(isolated):
     assert not np.allclose(edited["J"], second["J"])
 
 
+# Two problems' kernels loaded in the order of argv[2:], and the cache traffic.
+IN_ORDER = '''
+import json, sys
+sys.path.insert(0, sys.argv[1])
+import numpy as np
+import spring
+from arso_bench import get_problem
+from arso_bench.engine import kernel_cache
+from arso_bench.engine.simulation import performance_index
+for name in sys.argv[2:]:
+    p = spring.problem() if name == "spring" else get_problem(name)
+    performance_index(p, np.array([1.5, -0.5]))
+print(json.dumps(dict(kernel_cache.STATS)))
+'''
+
+
+@pytest.mark.slow
+def test_kernels_cached_in_one_order_load_in_another(isolated):
+    """numba's entry of a kernel names the module of each function it calls: a module's
+    name may not depend on what else a process loaded before it."""
+    folder, cache = isolated / "m", isolated / "cache"
+    write_module(folder, 2.0)
+
+    def traffic(*order):
+        out = subprocess.run([sys.executable, "-P", "-c", IN_ORDER, str(folder), *order],
+                             env=env(cache), capture_output=True, text=True, timeout=300)
+        assert out.returncode == 0, out.stderr
+        return json.loads(out.stdout)
+
+    assert traffic("spring", "oscillator").get("saves", 0) >= 2
+    second = traffic("oscillator", "spring")
+    assert second.get("recovered", 0) == 0 and second.get("saves", 0) == 0, second
+    assert second.get("hits", 0) >= 2
+
+
 @pytest.mark.process
 @pytest.mark.slow
 def test_off_switch_compiles_in_memory(isolated):

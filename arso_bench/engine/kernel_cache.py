@@ -152,7 +152,12 @@ def load(source: str, key: str, bindings: dict, *, cache: bool, label: str | Non
     compile of one of the functions named in ``kernels`` says so on stderr (:class:`Notice`).
     """
     path = _write(source, key) if cache and enabled() else None
-    name = f"arso_bench_kernels_{key[:16]}_{next(_loaded)}"
+    # A cached module's name must be the same in every process: numba's cache entry of a
+    # kernel names the module of each function it calls, and a later process that loaded
+    # the file under another name could not read the entry back (ModuleNotFoundError), so
+    # would compile it again. An in-memory module is private to this process: numbered.
+    name = (f"arso_bench_kernels_{key[:32]}" if path is not None
+            else f"arso_bench_kernels_{key[:16]}_{next(_loaded)}")
     notice = Notice(label, path is not None) if label is not None else None
     if path is None:
         module = types.ModuleType(name)
