@@ -156,6 +156,7 @@ def test_the_batched_kernel_serialises_the_fmus_calls(fmus):
                                rtol=1e-9, atol=0)
 
 
+@pytest.mark.slow  # seconds of compiling: an FMU's kernels are not cached
 def test_the_rhs_leaves_numbas_threading_layer_unloaded(fmus):
     """A sweep's forkserver compiles and runs the single-candidate kernel; once numba's
     threading layer (GNU OpenMP) is loaded it can no longer fork its workers."""
@@ -241,6 +242,7 @@ def test_export_writes_the_operator_without_a_c_model_and_stability_is_refused(f
     assert r.returncode == 2 and len(errors) == 1 and "linearisation" in errors[0]
 
 
+@pytest.mark.slow  # seconds of compiling: an FMU's kernels are not cached
 def test_msd_held_at_the_start_value(fmus):
     p = get_problem(f"fmu:{fmus['msd']}@0.05")
     assert p.inputs == ("F",) and p.jumps == () and p.horizon == 10.0 and p.T == 0.05
@@ -265,6 +267,7 @@ def test_msd_driven_by_a_csv(fmus, tmp_path):
                                                          [1.0]))
 
 
+@pytest.mark.slow  # seconds of compiling: an FMU's kernels are not cached
 def test_a_period_and_a_horizon_given_in_the_name(fmus):
     p = get_problem(f"fmu:{fmus['vanderpol']}@0.05")
     q = vanderpol_unforced().with_T(0.05)
