@@ -29,9 +29,13 @@ def share(problem, family, rng) -> float:
 
 
 def main():
-    parser = command_line(__doc__, RESULTS / "box_shares.txt")
+    parser = command_line(__doc__, RESULTS / "box_shares.txt",
+                          quick="every system but the first, aircraft6")
     args = parser.parse_args()
     names = [f"{s}:input1" for s in SYSTEMS] + list(HARD)
+    width = max(len(n) for n in names)  # the same columns with --quick
+    if args.quick:  # the first rows, drawn from the same seeds
+        names = names[:1]
     rows = []
     for name in names:
         problem = get_problem(name)
@@ -41,10 +45,9 @@ def main():
                      if family_name == "free" or N >= 2 else None for N in NS]
             rows.append((name, family_name, cells))
     with tee(args.out):
-        print("python scripts/box_shares.py")
+        print("python scripts/box_shares.py" + (" --quick" if args.quick else ""))
         print(f"share of {SAMPLES} uniform points of the box [-5, 5]^dim whose run ends, per "
               "system (standard at input1, hard), family and N")
-        width = max(len(n) for n in names)
         print(f"{'system':<{width}}  {'family':<10}  "
               + "  ".join(f"{'N=' + str(N):>6}" for N in NS))
         for name, family_name, cells in rows:

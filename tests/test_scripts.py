@@ -133,3 +133,22 @@ def test_first_answer_times_both_commands_beside_importing_numba(tmp_path):
         beyond = numbers(line.partition(":")[2])
         assert beyond[0] == pytest.approx(row[2], abs=1e-3)
         assert beyond[2] == pytest.approx(row[0] - floor[0], abs=1.5e-3)
+
+
+def test_box_shares_quick_rewrites_the_kept_aircraft6_rows(tmp_path):
+    out = run(tmp_path, "box_shares", "--quick").splitlines()
+    assert out[0] == "python scripts/box_shares.py --quick"
+    rows = [line for line in out if line.startswith("aircraft6:input1")]
+    assert len(rows) == 2 and rows == kept_rows(RESULTS / "box_shares.txt", "aircraft6:input1")
+
+
+@pytest.mark.process
+def test_report_seconds_times_the_report_both_ways(tmp_path):
+    out = run(tmp_path, "report_seconds", "--repeats", "1").splitlines()
+    assert out[0] == "python scripts/report_seconds.py --repeats 1"
+    rows = {line[:24].strip(): numbers(line[24:]) for line in out[3:5]}
+    for way in ("figures on every core", "figures on one core"):
+        best, median, cpu = rows[way]
+        assert 0 < best == median and cpu > 0  # one run: best = median
+    best = rows["figures on every core"][0]
+    assert numbers(out[5].partition(":")[2])[0] == pytest.approx(best, abs=5e-3)
