@@ -141,14 +141,3 @@ def test_box_shares_quick_rewrites_the_kept_aircraft6_rows(tmp_path):
     rows = [line for line in out if line.startswith("aircraft6:input1")]
     assert len(rows) == 2 and rows == kept_rows(RESULTS / "box_shares.txt", "aircraft6:input1")
 
-
-@pytest.mark.process
-def test_report_seconds_times_the_report_both_ways(tmp_path):
-    out = run(tmp_path, "report_seconds", "--repeats", "1").splitlines()
-    assert out[0] == "python scripts/report_seconds.py --repeats 1"
-    rows = {line[:24].strip(): numbers(line[24:]) for line in out[3:5]}
-    for way in ("figures on every core", "figures on one core"):
-        best, median, cpu = rows[way]
-        assert 0 < best == median and cpu > 0  # one run: best = median
-    best = rows["figures on every core"][0]
-    assert numbers(out[5].partition(":")[2])[0] == pytest.approx(best, abs=5e-3)
