@@ -16,7 +16,14 @@ What both share:
   answered with ``study.tell``.
 - Seeding: the sampler's ``seed``, drawn from the run's generator.
 - The budget: one trial, one evaluation; the objective raises BudgetExhausted, which
-  passes through (the last trial is left running, unseen). Neither sampler stops by itself.
+  passes through (the last trial is left running, unseen). CmaEsSampler's study never
+  stops by itself. A TPE study ends after 1,000 trials, the top of the budget Optuna's
+  documentation recommends for TPESampler ("Recommended budgets (#trials)": 100-1000,
+  against 1000-10000 for CmaEsSampler) [5]_; the sweep then restarts it from the next
+  start with a fresh study, as it restarts every method that stops within its budget.
+  Ours, and why: TPE's own work per trial grows with the trials its study holds
+  (O(d n log n)), so one study of 10,000 trials costs minutes of CPU per run where ten of
+  1,000 cost seconds, and the documentation does not ask for more than 1,000.
 - An aborted trial is told as ``TrialState.PRUNED``, Optuna's state for a trial that was
   stopped early because it was not promising, which is what the abort bounds do to the
   simulation. TPE ranks pruned trials after every completed one, so it models them as the
@@ -41,6 +48,9 @@ References
 .. [4] M. Nomura and M. Shibata, "cmaes: a simple yet practical Python library for CMA-ES",
    arXiv:2402.01373, 2024; N. Hansen, "The CMA evolution strategy: a tutorial",
    arXiv:1604.00772, 2016.
+.. [5] Optuna documentation, ``optuna.samplers`` reference, the table of samplers (rows
+   "Time complexity (per trial)" and "Recommended budgets (#trials)"), from v3.0,
+   https://optuna.readthedocs.io/en/v3.0.5/reference/samplers/index.html
 """
 from __future__ import annotations
 
@@ -70,6 +80,7 @@ class OptunaOptimizer(Optimizer):
     """Common behaviour of the Optuna plugins; ``_sampler`` builds the sampler."""
 
     needs_bounds = True
+    trials_per_study: int | None = None  # None: the study runs until the budget
 
     def _sampler(self, seed: int):
         raise NotImplementedError
@@ -87,7 +98,7 @@ class OptunaOptimizer(Optimizer):
         with _quiet():
             study = optuna.create_study(sampler=self._sampler(int(rng.integers(2**31))))
             study.enqueue_trial(x0)
-            while True:
+            while self.trials_per_study is None or len(study.trials) < self.trials_per_study:
                 trial = study.ask(space)
                 value = objective.score([trial.params[n] for n in names])
                 if value < float("inf"):
@@ -101,6 +112,7 @@ class TPE(OptunaOptimizer):
 
     name = "optuna-tpe"
     summary = "tree-structured Parzen estimator (Bergstra et al. 2011), Optuna"
+    trials_per_study = 1000
 
     def _sampler(self, seed):
         from optuna.samplers import TPESampler

@@ -197,3 +197,17 @@ def test_bench_refuses_a_peer_budget_of_zero_in_one_line():
     assert out.returncode == 2 and out.stdout == ""
     assert out.stderr.splitlines() == [
         "arso-bench: error: bench: argument --peers: must be an integer from 1 to 1000000000, got '0'"]
+
+
+def test_a_tpe_study_ends_at_its_trial_cap_and_the_sweep_restarts_it(monkeypatch):
+    from arso_bench.harness.plan import RunSpec
+    from arso_bench.harness.record import execute
+    from arso_bench.optimizers.optuna_methods import TPE
+
+    assert TPE.trials_per_study == 1000  # Optuna's recommended budget for TPE, at its top
+    monkeypatch.setattr(TPE, "trials_per_study", 25)  # the same rule at a test's budget
+    once = run("optuna-tpe", 100)
+    assert (once.status, once.evaluations) == ("done", 25), once.message
+    record, _ = execute(RunSpec("oscillator", "optuna-tpe", (), 2, 0, 100, instance=True,
+                                restarts=True))
+    assert (record["status"], record["evaluations"], record["restarted"]) == ("budget", 100, 3)
