@@ -211,22 +211,20 @@ class CasadiOptimizer(Optimizer):
 class Ipopt(CasadiOptimizer):
     """IPOPT, interior-point filter line search, with the exact Hessian, through CasADi.
 
-    Defaults: ``tol = 1e-6`` (IPOPT: 1e-8). Waechter and Biegler [1]_ (sec. 2.1, eq. 6)
-    stop when the scaled optimality error falls below ``tol``, a choice left to the user;
-    IPOPT's documentation names ``acceptable_tol`` (kept at IPOPT's 1e-6) as the second
-    criterion. On aircraft6 1e-8 cannot be reached: the dual infeasibility stalls near 3e-6
-    at the minimum (a steep valley, |gradient| 1e4 a step away), so IPOPT spent the whole
-    budget of 10,000 although at its best after 200 to 450 evaluations. With ``tol = 1e-6``
-    it ends with the same scores, at N = 1 to 4 in 184, 168, 195 and 986 evaluations (at
-    N = 3 in a local minimum, -1.3921 against the best known -1.4254). ``max_iter =
-    100000`` is ours (IPOPT: 3000), so that the budget, not the iteration count, ends a long
-    run. The former behaviour is ``tol=1e-8``.
+    Defaults: IPOPT's own stopping tests, ``tol = 1e-8`` and ``acceptable_tol = 1e-6``
+    (Waechter and Biegler [1]_, sec. 2.1, eq. 6; IPOPT's documentation), as the protocol of
+    record keeps every method's own (``docs/benchmarking.md``). On aircraft6 1e-8 is not
+    reached: the dual infeasibility stalls near 3e-6 at the minimum (a steep valley,
+    |gradient| 1e4 a step away), so a run may spend its budget at its best after 200 to 450
+    evaluations. ``max_iter = 100000`` is ours (IPOPT: 3000): the budget, not the iteration
+    count, ends a long run. With ``tol=1e-6`` it ends at N = 1 to 4 in 184, 168, 195 and 986
+    evaluations with the same scores.
     """
 
     name = "ipopt"
     plugin = "ipopt"
     summary = "IPOPT with exact gradient and Hessian (CasADi)"
-    defaults = dict(tol=1e-6, acceptable_tol=1e-6, max_iter=100000)
+    defaults = dict(tol=1e-8, acceptable_tol=1e-6, max_iter=100000)
 
     def solver_options(self):
         o = self.options

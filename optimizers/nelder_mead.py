@@ -21,9 +21,13 @@ class NelderMead(Optimizer):
     vertex that would leave it steps by ``-step`` instead (ours), and scipy clips every
     later vertex (its ``bounds``).
 
-    Defaults (ours, not scipy's): ``step = 0.1``, ``xatol = 1e-10``, ``fatol = 1e-12``
-    (scipy: 5 % of each nonzero coordinate, 1e-4 and 1e-4); ``adaptive = False`` as in
-    scipy (Gao and Han's dimension-dependent coefficients when True).
+    Defaults: the stopping tests are scipy's, ``xatol = fatol = 1e-4``, as the protocol of
+    record keeps every method's own (``docs/benchmarking.md``): when the simplex stops
+    before the budget is spent, the sweep restarts it from the next start. ``step = 0.1`` is
+    ours (scipy: 5 % of each nonzero coordinate and 0.00025 for a zero one, a simplex
+    almost flat along the zero lambdas of the common start); ``adaptive = False`` as in
+    scipy (Gao and Han's dimension-dependent coefficients when True). The former stopping
+    tests are ``xatol=1e-10, fatol=1e-12``.
 
     References
     ----------
@@ -35,7 +39,7 @@ class NelderMead(Optimizer):
 
     name = "nelder-mead"
     summary = "Nelder-Mead simplex (scipy)"
-    defaults = dict(step=0.1, xatol=1e-10, fatol=1e-12, adaptive=False)
+    defaults = dict(step=0.1, xatol=1e-4, fatol=1e-4, adaptive=False)
 
     def _run(self, objective, start, rng):
         from scipy.optimize import minimize

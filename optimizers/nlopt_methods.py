@@ -19,27 +19,25 @@ Each row of ALGORITHMS becomes one registered name. What every row shares:
 - Any NLopt exception after the budget is spent ends the run as "budget" (LBFGS reports a
   forced stop as a generic failure). Before it, the result codes of a search that ended
   without success, ROUNDOFF_LIMITED and FAILURE (e.g. a line search that found no descent
-  on the penalty plateau), end the run as "done" with the best so far; NLopt's other
-  exceptions (invalid arguments, out of memory) are errors of the run.
+  on the penalty plateau), end the run as "done" with the best so far, as does a
+  non-finite point proposed by NLopt (COBYLA's, by roundoff, with every tolerance off);
+  NLopt's other exceptions (invalid arguments, out of memory) are errors of the run.
 
-Defaults. NLopt has no stopping criterion by default, and its documentation leaves them to
-the user; ours: ``xtol_rel = 1e-10``, ``ftol_abs = 1e-12`` (the valley of aircraft6 is so
-narrow that a relative step of 1e-6 stops BOBYQA, PRAXIS and LBFGS at N = 2 within 0.2
-decades of the start, and ``ftol_rel = 1e-8`` stops Subplex at N = 4 at -1.256 where it
-would reach -1.306), and ``initial_step = 0.1`` for the local derivative-free methods (0
-keeps NLopt's own heuristic). No NLopt tolerance stops a local method that crawls (COBYLA
-and MMA gain 2e-4 decades in 10,000 evaluations along the valley floor) without stopping
-others early, so local and gradient methods have one more rule, ours: the run ends, as
-"done", once the best score has gained less than ``stall_tol = 1e-4`` decades over the
-last ``stall_window = 500`` evaluations (0 turns it off, the former behaviour).
+Defaults. NLopt sets no stopping criterion by default (every tolerance 0, off), and so does
+the plugin, as the protocol of record keeps every method's own (``docs/benchmarking.md``):
+a method ends when its own internal test does (a trust region or simplex that cannot
+shrink further, a line search without descent), or at the budget; the sweep restarts it if
+it ends first. ``xtol_rel``, ``xtol_abs``, ``ftol_rel`` and ``ftol_abs`` are options, with
+NLopt's meaning (the former defaults were ``xtol_rel=1e-10, ftol_abs=1e-12`` and a stall
+rule of ours that ended a local method gaining less than 1e-4 decades in 500 evaluations).
+``initial_step = 0.1`` for the local derivative-free methods is ours (0 keeps NLopt's own
+heuristic).
 
 Measured on aircraft6 (budget 10,000, N = 2 and 4), failures that are the methods' own:
 COBYLA crawls along the valley floor sum(lambda) = 1, on which the common start lies
-(-0.139 after 10,000 evaluations; the stall rule ends it after about 550); MMA cannot leave
-that floor (-0.140); PRAXIS stops by itself early (-1.14 and -1.02); DIRECT-L searches the
-box, of which only 4.8 %, 1.1 % and 0.2 % is stable at N = 2, 3 and 4 (-1.16 and -0.71).
-The stall rule costs Subplex at N = 4: it ends at -1.277 after 4,144 evaluations, where
-without it it crawls on to -1.306 at 10,000.
+(-0.139 after 10,000 evaluations); MMA cannot leave that floor (-0.140); PRAXIS stops by
+itself early (-1.14 and -1.02); DIRECT-L searches the box, of which only 4.8 %, 1.1 % and
+0.2 % is stable at N = 2, 3 and 4 (-1.16 and -0.71).
 
 References
 ----------
@@ -101,30 +99,11 @@ RESULTS = {getattr(nlopt, name): name for name in (
     "MAXTIME_REACHED", "ROUNDOFF_LIMITED", "FAILURE")}
 
 
-class Stall:
-    """True once the objective's best score has gained less than ``tol`` over the last
-    ``window`` evaluations (never if ``window`` is 0)."""
-
-    def __init__(self, window: int, tol: float):
-        self.window, self.tol, self.fired = window, tol, False
-        self.mark: tuple[int, float] | None = None  # (evaluations, best) at the last gain
-
-    def __call__(self, objective) -> bool:
-        if self.window <= 0:
-            return False
-        best = objective.best_score
-        if self.mark is None or best < self.mark[1] - self.tol:
-            self.mark = (objective.evaluations, best)
-        self.fired = self.fired or objective.evaluations - self.mark[0] >= self.window
-        return self.fired
-
-
 class NLoptOptimizer(Optimizer):
     """Common behaviour of the NLopt plugins; ``algorithm`` is set by :func:`nlopt_class`."""
 
     algorithm: Algorithm
-    defaults = dict(xtol_rel=1e-10, ftol_rel=0.0, ftol_abs=1e-12, initial_step=0.1,
-                    stall_window=500, stall_tol=1e-4)
+    defaults = dict(xtol_rel=0.0, xtol_abs=0.0, ftol_rel=0.0, ftol_abs=0.0, initial_step=0.1)
 
     def _run(self, objective, start, rng):
         o, algorithm = self.options, self.algorithm
@@ -132,10 +111,14 @@ class NLoptOptimizer(Optimizer):
         opt = nlopt.opt(algorithm.code, start.size)
         raised: list[Exception] = []
 
-        stalled = Stall(o["stall_window"] if algorithm.kind != "global" else 0, o["stall_tol"])
-
         def f(lam, grad):
             if raised:
+                return PENALTY
+            if not np.isfinite(lam).all():
+                # With every tolerance off, COBYLA's trust region can shrink until its next
+                # point is NaN: the method's own end, by roundoff, not an error of the run.
+                raised.append(Termination("NLopt proposed a non-finite point (roundoff)"))
+                opt.force_stop()
                 return PENALTY
             try:
                 if grad.size:
@@ -146,14 +129,13 @@ class NLoptOptimizer(Optimizer):
                 raised.append(exc)
                 opt.force_stop()
                 return PENALTY
-            if stalled(objective):
-                opt.force_stop()
             return finite(value)
 
         opt.set_min_objective(f)
         opt.set_lower_bounds(lo)
         opt.set_upper_bounds(hi)
         opt.set_xtol_rel(o["xtol_rel"])
+        opt.set_xtol_abs(o["xtol_abs"])
         opt.set_ftol_abs(o["ftol_abs"])
         opt.set_ftol_rel(o["ftol_rel"])
         opt.set_maxeval(objective.budget - objective.evaluations)
@@ -163,18 +145,15 @@ class NLoptOptimizer(Optimizer):
         try:
             opt.optimize(np.clip(start, lo, hi))
         except nlopt.ForcedStop:
-            if not (raised or stalled.fired):
+            if not raised:
                 raise
         except Exception:
             # A forced stop may come back as ForcedStop or, from the Luksan codes (LBFGS), as
             # a generic failure: the budget decides, not NLopt's report of it.
-            if not (raised or stalled.fired) and opt.last_optimize_result() not in GAVE_UP:
+            if not raised and opt.last_optimize_result() not in GAVE_UP:
                 raise
         if raised:
             raise raised[0]
-        if stalled.fired:
-            raise Termination(f"stall rule: less than {o['stall_tol']:g} decades gained over "
-                              f"the last {o['stall_window']} evaluations")
         code = opt.last_optimize_result()
         raise Termination(f"NLopt {RESULTS.get(code, code)}")
 

@@ -114,7 +114,9 @@ def test_a_repeated_value_is_charged_a_value_after_a_gradient_it_is_free():
 
 def test_nelder_mead_clipped_to_its_box_spends_its_budget_and_ends():
     # Its simplex is clipped to [-5, 5]^4 and revisits points: each visit is paid for.
-    r = optimize("aircraft6", "nelder-mead", 4, seed=0, budget=2000)
+    # Tolerances far below scipy's, so that the simplex goes on until the budget.
+    r = optimize("aircraft6", "nelder-mead", 4, seed=0, budget=2000,
+                 options=dict(xatol=1e-10, fatol=1e-12))
     assert r.evaluations == 2000 and r.status == "budget"
 
 

@@ -110,36 +110,30 @@ def test_schumer_steiglitz_adapts_its_step_on_a_bowl():
     assert np.sqrt(bowl.best) < 1e-3
 
 
-class Progress:
-    """What the stall rule reads of an objective."""
-
-    def __init__(self):
-        self.evaluations, self.best_score = 0, 0.0
-
-
-def test_nlopt_stall_rule_fires_after_a_window_without_a_gain_of_tol():
-    from arso_bench.optimizers.nlopt_methods import Stall
-
-    stall, o = Stall(window=10, tol=1e-4), Progress()
-    for k in range(1, 10):
-        o.evaluations, o.best_score = k, -k * 2e-4  # gains of 2e-4 per evaluation: going on
-        assert not stall(o)
-    for k in range(10, 19):
-        o.evaluations, o.best_score = k, o.best_score - 5e-6  # creeping: under tol in all
-        assert not stall(o)
-    o.evaluations = 19
-    assert stall(o) and stall.fired
-    assert not Stall(window=0, tol=1e-4)(o)
-
-
-def test_nlopt_crawling_method_ends_done_by_the_stall_rule():
+def test_nlopt_sets_no_tolerance_and_a_non_finite_point_ends_the_run_as_done():
+    """NLopt's defaults, every criterion off; COBYLA then shrinks its trust region until
+    its next point is NaN, on the oscillator at N = 2: the method's end, not an error."""
     from arso_bench import optimize
+    from arso_bench.optimizers.nlopt_methods import NLoptOptimizer
 
-    r = optimize("aircraft6", "nlopt-cobyla", 2, seed=0, budget=10_000)
-    assert r.status == "done" and r.evaluations < 1000
-    old = optimize("aircraft6", "nlopt-cobyla", 2, seed=0, budget=2000,
-                   options=dict(stall_window=0))
-    assert old.status == "budget" and old.score == pytest.approx(r.score, abs=1e-3)
+    assert {k: v for k, v in NLoptOptimizer.defaults.items() if "tol" in k} == dict(
+        xtol_rel=0.0, xtol_abs=0.0, ftol_rel=0.0, ftol_abs=0.0)
+    r = optimize("oscillator", "nlopt-cobyla", 2, seed=0, budget=10_000)
+    assert (r.status, r.message) == ("done", "NLopt proposed a non-finite point (roundoff)")
+    assert r.evaluations < 10_000 and np.isfinite(r.lambdas).all() and r.score < -0.9
+    # A tolerance, when given, is NLopt's: BOBYQA stops by it, sooner.
+    tol = optimize("oscillator", "nlopt-bobyqa", 2, seed=0, budget=10_000,
+                   options=dict(xtol_rel=1e-4))
+    off = optimize("oscillator", "nlopt-bobyqa", 2, seed=0, budget=10_000)
+    assert tol.message == "NLopt XTOL_REACHED" and tol.evaluations < off.evaluations
+
+
+def test_scipy_and_ipopt_stop_by_their_authors_tests():
+    from arso_bench.optimizers.casadi_methods import Ipopt
+    from arso_bench.optimizers.nelder_mead import NelderMead
+
+    assert (NelderMead.defaults["xatol"], NelderMead.defaults["fatol"]) == (1e-4, 1e-4)
+    assert (Ipopt.defaults["tol"], Ipopt.defaults["acceptable_tol"]) == (1e-8, 1e-6)
 
 
 def test_cma_es_restarts_spend_the_budget_and_choices_are_checked():

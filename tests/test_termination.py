@@ -30,9 +30,8 @@ def test_termination_ends_done_with_the_reason():
 
 @pytest.mark.parametrize("problem, name, says", [
     ("oscillator", "nelder-mead", "Optimization terminated successfully."),
-    ("oscillator", "nlopt-bobyqa", "NLopt FTOL_REACHED"),
-    # COBYLA crawls along aircraft6's valley floor (optimizers/nlopt_methods.py)
-    ("aircraft6", "nlopt-cobyla", "stall rule: less than 0.0001 decades gained over the last 500"),
+    ("oscillator", "nlopt-bobyqa", "NLopt ROUNDOFF_LIMITED"),
+    ("oscillator", "nlopt-cobyla", "NLopt proposed a non-finite point (roundoff)"),
     ("oscillator", "lbfgsb", "CONVERGENCE"),
     ("oscillator", "ipopt", "ipopt: Solve_Succeeded"),
     ("oscillator", "schumer-steiglitz", "step size below s_min = 0.1"),
