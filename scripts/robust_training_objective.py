@@ -14,6 +14,8 @@ from arso_bench.analysis.ensemble import EnsembleObjective, robust_tune
 from outfile import RESULTS, command_line, tee
 
 RULES = ("worst", "rms", "stack")
+# The table compares optima: the simplex runs to the score's resolution, not to scipy's 1e-4.
+CONVERGED = dict(xatol=1e-10, fatol=1e-12)
 TRAINING = ("input1", "input2", "scaled-1")
 
 HEADING = """\
@@ -23,7 +25,8 @@ The score each robust run minimises, on the training inputs input1, input2, scal
 (`EnsembleObjective(...).score`, the aggregate of J over the inputs scored against the same
 aggregate of forward difference's J), for the operator tuned on input1 alone and for the
 worst, rms and stack operators of `aircraft6.txt`, `vanderpol.txt` and `dc-motor.txt`
-(Nelder-Mead, N = 2, seed 0, budget 3,000), lambdas at full precision. Written by
+(Nelder-Mead run to xatol = 1e-10 and fatol = 1e-12, N = 2, seed 0, budget 3,000), lambdas at
+full precision. Written by
 `scripts/robust_training_objective.py`.
 """
 
@@ -31,11 +34,11 @@ worst, rms and stack operators of `aircraft6.txt`, `vanderpol.txt` and `dc-motor
 def rows(name: str):
     """The Markdown rows of one system: each operator, its lambdas and its three scores."""
     problems = [get_problem(f"{name}:{v}") for v in TRAINING]
-    operators = {"input1 alone": optimize(problems[0], "nelder-mead", 2, seed=0,
-                                          budget=3000).lambdas}
+    operators = {"input1 alone": optimize(problems[0], "nelder-mead", 2, seed=0, budget=3000,
+                                          options=CONVERGED).lambdas}
     for rule in RULES:
         operators[rule] = robust_tune(problems, "nelder-mead", 2, rule=rule, seed=0,
-                                      budget=3000).lambdas
+                                      budget=3000, options=CONVERGED).lambdas
     for label, lam in operators.items():
         lam = np.array(lam)
         # A budget of 10: each objective is asked for one score.
