@@ -14,7 +14,10 @@ different T are comparable. Each J_i is kept as well.
 Ours:
 
 - Tuning method: ``nelder-mead`` when it is registered (a local method, quick to converge
-  from a good start at N <= 4), else ``arso``; seed 0 and the given budget per (N, T).
+  from a good start at N <= 4), run to the score's resolution (``xatol = 1e-10``, ``fatol =
+  1e-12``: a diagram of tuned operators needs their optimum, and scipy's own 1e-4 stops the
+  simplex short at N = 3 on aircraft6), else ``arso``; seed 0 and the given budget per
+  (N, T).
 - Start at each (N, T): the best-scoring of forward difference embedded, Adams-Bashforth N
   and the operator tuned at N - 1 (embedded with a trailing 0) at the same T. Scoring the
   three candidate starts is not charged to the budget; the tuned operator is therefore never
@@ -93,6 +96,9 @@ class Point:
         return not np.isfinite(self.score)
 
 
+SIMPLEX_TO_RESOLUTION = dict(xatol=1e-10, fatol=1e-12)
+
+
 def tuning_method() -> str:
     """``nelder-mead`` if registered, else ``arso``."""
     return "nelder-mead" if "nelder-mead" in list_optimizers() else "arso"
@@ -153,7 +159,8 @@ def work_precision(problem: Problem, *, budget: int = BUDGET, periods=None, para
             s0 = [score(performance_index(p, s), scale) for s in starts]
             start = starts[int(np.argmin(s0))] if np.isfinite(min(s0)) else \
                 _stable_start(p, N) if fam.P == 0 else fam.c
-            r = optimize(p, method, N, seed=seed, budget=budget, start=start, family=family)
+            r = optimize(p, method, N, seed=seed, budget=budget, start=start, family=family,
+                         options=SIMPLEX_TO_RESOLUTION if method == "nelder-mead" else None)
             lam = np.array(r.lambdas) if r.lambdas is not None else start
             J = performance_index(p, lam)
             previous = lam
