@@ -37,6 +37,10 @@ class Suite:
         Replicates per (instance, optimizer, N).
     summary : str
         One line for ``list``.
+    family : str
+        The search space of its runs when ``run`` is given no ``--family``: ``free``, or
+        ``consistent`` (sum lambda = 1), which at N = 1 leaves nothing to search, so that
+        cells at N = 1 are searched free.
     """
 
     name: str
@@ -45,6 +49,7 @@ class Suite:
     fixed: int = 0
     seeds: int = 1
     summary: str = ""
+    family: str = "free"
 
     def __post_init__(self):
         cells = tuple((str(inst), tuple(int(N) for N in Ns)) for inst, Ns in self.cells)
@@ -55,6 +60,14 @@ class Suite:
             raise SuiteError(f"suite {self.name!r}: the budget rule gives no evaluations")
         if self.seeds < 1:
             raise SuiteError(f"suite {self.name!r}: seeds must be at least 1")
+        if self.family not in ("free", "consistent"):
+            raise SuiteError(f"suite {self.name!r}: family must be free or consistent, "
+                             f"got {self.family!r}")
+
+    def family_at(self, N: int) -> str:
+        """The suite's family at N: ``free`` where the consistent family leaves nothing to
+        search (N = 1)."""
+        return "free" if N == 1 else self.family
 
     def budget(self, N: int) -> int:
         """Evaluations per run at N."""

@@ -11,7 +11,11 @@
   200 N, 15 seeds. ``speed-loop`` is left out at 2T: its input steps at odd multiples of T,
   which that grid would miss (the instance is refused).
 
-The instances and the budget rules are ours: 100 N for ``standard``, sized so that the full
+``standard``, ``standard-quick`` and ``hard`` search the consistent family (sum lambda = 1,
+the operators a simulator can use; free at N = 1, where it leaves nothing to search);
+``paper`` searches the paper's free lambdas. ``run --family`` replaces a suite's family.
+
+The instances, families and budget rules are ours: 100 N for ``standard``, sized so that the full
 suite with every built-in optimizer runs in about an hour on two cores (see results/README.md
 for the measured time), and 200 N for ``hard``, whose N go only to 4 and whose trials abort
 more often. 15 seeds, each its own start under the protocol of record
@@ -36,14 +40,14 @@ def paper() -> Suite:
 
 def standard() -> Suite:
     cells = tuple((f"{name}:{inst}", range(1, 9)) for name in SYSTEMS for inst in INSTANCES)
-    return Suite("standard", cells, per_N=100, seeds=15,
+    return Suite("standard", cells, per_N=100, seeds=15, family="consistent",
                  summary=f"{len(SYSTEMS)} systems x {len(INSTANCES)} inputs, N = 1-8, "
                          "budget 100 N, 15 seeds")
 
 
 def standard_quick() -> Suite:
     cells = tuple((f"{name}:input1", (1, 2, 4, 8)) for name in SYSTEMS)
-    return Suite("standard-quick", cells, per_N=100, seeds=15,
+    return Suite("standard-quick", cells, per_N=100, seeds=15, family="consistent",
                  summary=f"{len(SYSTEMS)} systems, input1, N = 1, 2, 4, 8, budget 100 N, "
                          "15 seeds")
 
@@ -54,6 +58,6 @@ def hard() -> Suite:
         T = describe_problem(name).T
         periods = (T / 2, T) if name == "speed-loop" else (T / 2, T, 2 * T)
         cells += [(name if t == T else f"{name}@{t:g}", range(1, 5)) for t in periods]
-    return Suite("hard", tuple(cells), per_N=200, seeds=15,
+    return Suite("hard", tuple(cells), per_N=200, seeds=15, family="consistent",
                  summary=f"{len(HARD)} hard cases at T/2, T and 2T, N = 1-4, budget 200 N, "
                          "15 seeds")

@@ -26,7 +26,8 @@ def test_budget_rule_and_params():
 @pytest.mark.parametrize("bad", [dict(cells=()), dict(cells=(("oscillator", ()),)),
                                  dict(cells=(("oscillator", (0,)),)),
                                  dict(cells=(("oscillator", (1,)),), seeds=0),
-                                 dict(cells=(("oscillator", (1,)),), per_N=0, fixed=0)])
+                                 dict(cells=(("oscillator", (1,)),), per_N=0, fixed=0),
+                                 dict(cells=(("oscillator", (1,)),), family="order:2")])
 def test_inconsistent_suites_are_refused(bad):
     with pytest.raises(SuiteError):
         Suite("bad", **{"per_N": 1, **bad})
@@ -41,7 +42,20 @@ def test_plan_suite_gives_each_N_its_budget_and_shares_seeds():
     assert [x.seed for x in specs[:6]] == [seeds(2, 5)[0]] * 6  # replicates outermost
 
 
+def test_a_suite_searches_its_family_from_N_2_and_a_family_given_replaces_it():
+    s = Suite("s", (("oscillator", (1, 2, 3)),), per_N=50, family="consistent")
+    own = list(plan_suite(s, [("arso", {})]))
+    assert [(x.N, x.family) for x in own] == [(1, "free"), (2, "consistent"), (3, "consistent")]
+    given = list(plan_suite(s, [("arso", {})], families=["free", "order:2"]))
+    assert [(x.N, x.family) for x in given][-2:] == [(3, "free"), (3, "order:2")]
+    assert Suite("s", (("oscillator", (2,)),), per_N=1).family_at(2) == "free"
+
+
 def test_builtin_suites():
+    assert {name: get_suite(name).family for name in ("paper", "standard", "standard-quick",
+                                                      "hard")} == {
+        "paper": "free", "standard": "consistent", "standard-quick": "consistent",
+        "hard": "consistent"}
     assert set(builtin("suites")) == {"paper", "standard", "standard-quick", "hard"} \
         <= set(list_suites())
     paper = get_suite("paper")

@@ -81,9 +81,10 @@ def add_arguments(parser):
     parser.add_argument("--retry-errors", action="store_true",
                         help="with --resume, run again the runs whose stored record is an error")
     parser.add_argument("--quiet", action="store_true", help="no progress bar, no summary")
-    parser.add_argument("--family", default=["free"], type=family_names,
+    parser.add_argument("--family", type=family_names,
                         help="comma-separated search spaces: free, consistent, order:P "
-                             "(P < every N); each one a column of the report (default: free)")
+                             "(P < every N); each one a column of the report (default: free; "
+                             "with --suite the suite's own, in its cells' boxes)")
     parser.add_argument("--suite", type=parse.name("suite"), metavar="NAME",
                         help="run a registered suite (see `list`): its instances, N, budget "
                              "rule and seeds; --problems, --params and --budget then stay unset, "
@@ -143,7 +144,7 @@ def command(args, optimizers, problems, N) -> str:
              "--jobs", str(args.jobs), "--out", args.out]
     for name, key, value in args.option or []:
         argv += ["--option", f"{name}:{key}={value}"]
-    if args.family != ["free"]:
+    if args.family is not None:
         argv += ["--family", ",".join(args.family)]
     argv += ["--cost-model", args.cost_model, "--start", args.start]
     argv += ["--no-restarts"] if args.no_restarts else []
@@ -167,11 +168,12 @@ def run(args) -> int:
     if args.scheduler and args.executor != "dask":
         raise parse.UsageError("--scheduler goes with --executor dask")
     options = _options(args.option, optimizers)
-    for family in args.family:
+    families = args.family or ["free"]
+    for family in families:
         for n in N:
             family_for(family, n)
     specs = list(plan(problems, [(name, options[name]) for name in optimizers], N, seeds,
-                      budget, entropy=entropy, families=args.family,
+                      budget, entropy=entropy, families=families,
                       cost_model=args.cost_model, instances=args.start == "instances",
                       restarts=not args.no_restarts))
     with warnings_as_lines():
@@ -190,7 +192,7 @@ def _run_suite(args) -> int:
     if args.scheduler and args.executor != "dask":
         raise parse.UsageError("--scheduler goes with --executor dask")
     options = _options(args.option, optimizers)
-    for family in args.family:
+    for family in args.family or []:
         for _, Ns in suite.cells:
             for n in Ns:
                 family_for(family, n)

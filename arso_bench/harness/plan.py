@@ -166,7 +166,7 @@ def plan(problems: Sequence[str], optimizers: Sequence[tuple[str, dict]], params
 
 
 def plan_suite(suite, optimizers: Sequence[tuple[str, dict]], *, entropy: int = ENTROPY,
-               n_seeds: int | None = None, families: Sequence[str] = ("free",),
+               n_seeds: int | None = None, families: Sequence[str] | None = None,
                cost_model: str = "counted", instances: bool = True,
                restarts: bool = True) -> Iterator[RunSpec]:
     """A suite's cells x optimizers x replicates, each run with the suite's budget at its N.
@@ -179,7 +179,10 @@ def plan_suite(suite, optimizers: Sequence[tuple[str, dict]], *, entropy: int = 
         Root of the seed tree; replicate i has the same seed in every cell, as in :func:`plan`.
     n_seeds : int, optional
         Replicates per cell instead of the suite's own number.
-    families, cost_model, instances, restarts
+    families : sequence of str, optional
+        As in :func:`plan`; by default the suite's own family at each N
+        (``Suite.family_at``).
+    cost_model, instances, restarts
         As in :func:`plan`.
 
     Yields
@@ -197,7 +200,8 @@ def plan_suite(suite, optimizers: Sequence[tuple[str, dict]], *, entropy: int = 
         rates = {(p, N): costs(cost_model, get_problem(p), int(N))
                  for p, Ns in suite.cells for N in Ns}
     for seed, (problem, Ns) in product(run_seeds, suite.cells):
-        for N, (name, options), family in product(Ns, optimizers, families):
-            yield RunSpec(problem, name, frozen_options(options), int(N), seed,
-                          suite.budget(N), None, family, rates.get((problem, N)), instances,
-                          restarts)
+        for N, (name, options) in product(Ns, optimizers):
+            for family in families or [suite.family_at(N)]:
+                yield RunSpec(problem, name, frozen_options(options), int(N), seed,
+                              suite.budget(N), None, family, rates.get((problem, N)),
+                              instances, restarts)
