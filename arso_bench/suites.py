@@ -41,6 +41,10 @@ class Suite:
         The search space of its runs when ``run`` is given no ``--family``: ``free``, or
         ``consistent`` (sum lambda = 1), which at N = 1 leaves nothing to search, so that
         cells at N = 1 are searched free.
+    held_out : bool
+        Judge each run's final operator also on the suite's other instances of the same
+        system and period (other inputs: tuned on one, judged on the others); each record
+        then holds its score on each of them (``held_out``).
     """
 
     name: str
@@ -50,6 +54,7 @@ class Suite:
     seeds: int = 1
     summary: str = ""
     family: str = "free"
+    held_out: bool = False
 
     def __post_init__(self):
         cells = tuple((str(inst), tuple(int(N) for N in Ns)) for inst, Ns in self.cells)

@@ -14,6 +14,8 @@
 ``standard``, ``standard-quick`` and ``hard`` search the consistent family (sum lambda = 1,
 the operators a simulator can use; free at N = 1, where it leaves nothing to search);
 ``paper`` searches the paper's free lambdas. ``run --family`` replaces a suite's family.
+``standard`` judges every run's final operator on its system's two other inputs as well
+(tuned on one, judged on the others: the report's "Held-out inputs").
 
 The instances, families and budget rules are ours: 100 N for ``standard``, sized so that the full
 suite with every built-in optimizer runs in about an hour on two cores (see results/README.md
@@ -40,7 +42,7 @@ def paper() -> Suite:
 
 def standard() -> Suite:
     cells = tuple((f"{name}:{inst}", range(1, 9)) for name in SYSTEMS for inst in INSTANCES)
-    return Suite("standard", cells, per_N=100, seeds=15, family="consistent",
+    return Suite("standard", cells, per_N=100, seeds=15, family="consistent", held_out=True,
                  summary=f"{len(SYSTEMS)} systems x {len(INSTANCES)} inputs, N = 1-8, "
                          "budget 100 N, 15 seeds")
 

@@ -127,3 +127,31 @@ def test_every_optimizer_runs_at_N_8_without_a_warning(optimizer):
     assert record["status"] in ("done", "budget"), record["message"]
     assert record["evaluations"] <= 160 and len(record["lambdas"]) == 8
     assert np.isfinite(record["score"])
+
+
+def test_a_held_out_suite_judges_each_final_operator_on_its_systems_other_inputs(tmp_path):
+    from arso_bench.engine.simulation import performance_index
+    from arso_bench.harness.plan import held_out
+    from arso_bench.report import held_out as section
+    from arso_bench.scoring import J_scale, score
+
+    s = Suite("s", (("oscillator:scaled-1", (2,)), ("oscillator:scaled-2", (2,)),
+                    ("oscillator:scaled-2@0.25", (2,)), ("vanderpol", (2,))), per_N=40,
+              held_out=True)
+    assert held_out(s, "oscillator:scaled-1") == ("oscillator:scaled-2",)  # same T only
+    assert held_out(s, "vanderpol") == ()
+    specs = [x for x in plan_suite(s, [("nelder-mead", {})]) if x.problem.endswith("scaled-1")]
+    assert specs[0].held_out == ("oscillator:scaled-2",)
+    assert RunSpec.from_dict(specs[0].as_dict()) == specs[0]
+    assert "held_out" not in list(plan_suite(Suite("t", (("oscillator", (2,)),), per_N=1),
+                                             [("arso", {})]))[0].as_dict()
+    record, _ = execute(specs[0])
+    other = get_problem("oscillator:scaled-2")
+    expected = score(performance_index(other, np.array(record["lambdas"])), J_scale(other))
+    assert record["held_out_scores"] == {"oscillator:scaled-2": pytest.approx(expected,
+                                                                              abs=1e-12)}
+    tuned_there, _ = execute(RunSpec("oscillator:scaled-2", "nelder-mead", (), 2,
+                                     specs[0].seed, 80))
+    text = section.section([record, tuned_there])
+    gap = expected - tuned_there["score"]  # the base: the best run tuned there
+    assert f"| oscillator | 2 | nelder-mead | {gap:+.3f} | 0% | 1 |" in text

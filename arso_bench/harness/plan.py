@@ -53,6 +53,9 @@ class RunSpec:
     restarts : bool
         When the method stops before the budget is spent, start it again from the seed's next
         independent start, in the same budget (:mod:`arso_bench.harness.record`).
+    held_out : tuple of str
+        Instances the final operator is judged on as well (a suite's other inputs of the
+        same system and period); left out of ``as_dict`` when empty.
     """
 
     problem: str
@@ -66,6 +69,7 @@ class RunSpec:
     costs: tuple[int, int, int] | None = None
     instance: bool = False
     restarts: bool = False
+    held_out: tuple[str, ...] = ()
 
     @property
     def run_id(self) -> str:
@@ -79,11 +83,13 @@ class RunSpec:
         # Left out at their defaults, so that the run ids of earlier sweeps stay as they were.
         if self.family == "free":
             del d["family"]
-        for key in ("costs", "instance", "restarts"):
+        for key in ("costs", "instance", "restarts", "held_out"):
             if not d[key]:
                 del d[key]
         if "costs" in d:
             d["costs"] = list(self.costs)
+        if "held_out" in d:
+            d["held_out"] = list(self.held_out)
         return d
 
     @classmethod
@@ -94,7 +100,8 @@ class RunSpec:
                    int(d["seed"]), int(d["budget"]), given,
                    d.get("family", "free"),
                    tuple(map(int, d["costs"])) if d.get("costs") else None,
-                   bool(d.get("instance", False)), bool(d.get("restarts", False)))
+                   bool(d.get("instance", False)), bool(d.get("restarts", False)),
+                   tuple(d.get("held_out", ())))
 
 
 def canonical(value) -> str:
@@ -200,8 +207,18 @@ def plan_suite(suite, optimizers: Sequence[tuple[str, dict]], *, entropy: int = 
         rates = {(p, N): costs(cost_model, get_problem(p), int(N))
                  for p, Ns in suite.cells for N in Ns}
     for seed, (problem, Ns) in product(run_seeds, suite.cells):
+        judged = held_out(suite, problem) if suite.held_out else ()
         for N, (name, options) in product(Ns, optimizers):
             for family in families or [suite.family_at(N)]:
                 yield RunSpec(problem, name, frozen_options(options), int(N), seed,
                               suite.budget(N), None, family, rates.get((problem, N)),
-                              instances, restarts)
+                              instances, restarts, judged)
+
+
+def held_out(suite, problem: str) -> tuple[str, ...]:
+    """The suite's other instances of ``problem``'s system at its period, in suite order."""
+    from ..registry import split_instance
+
+    system, _, T = split_instance(problem)
+    return tuple(i for i in suite.instances if i != problem
+                 and split_instance(i)[0] == system and split_instance(i)[2] == T)

@@ -7,7 +7,8 @@ was given in ``start``, every run its start's score in ``start_score`` and how o
 restarted in ``restarted``, its calls by kind in ``calls``; its charges, if not the counted
 ones, are ``costs``, and a run that made derivative calls records the measured model's rates
 of this machine in ``measured_costs`` (:mod:`arso_bench.harness.costs`), so that the report
-can charge it under both models. Only ``wall_seconds``, ``finished``, ``host`` and the trace's
+can charge it under both models; a run with held-out instances (``spec.held_out``) stores its
+final operator's score on each of them in ``held_out_scores``. Only ``wall_seconds``, ``finished``, ``host`` and the trace's
 ``seconds`` depend on the machine; every other field is a function of the spec.
 
 The stored trace keeps the objective's trace points that lower the best score by at least
@@ -120,6 +121,9 @@ def execute(spec: RunSpec) -> tuple[dict, dict]:
         record["start"] = [float(v) for v in family.lambdas(objective.start)]
     record["start_score"] = number(f0)
     record["restarted"] = restarts
+    if spec.held_out and result.lambdas:
+        record["held_out_scores"] = {name: number(judged(name, result.lambdas))
+                                     for name in spec.held_out}
     record["calls"] = list(objective.calls)
     if any(objective.calls[1:]):
         # Both cost models in every report: the rates of this machine, beside the charged.
@@ -129,6 +133,16 @@ def execute(spec: RunSpec) -> tuple[dict, dict]:
     record["setup_cpu_seconds"] = setup
     record["cpu_seconds"] = time.process_time() - cpu - setup - result.audit_cpu_seconds
     return record, trace
+
+
+def judged(name: str, lambdas) -> float:
+    """The score of ``lambdas`` on instance ``name`` (a held-out input), against that
+    instance's own forward difference; +inf where the run aborts there."""
+    from ..engine.simulation import performance_index
+    from ..scoring import J_scale, score
+
+    problem = get_problem(name)
+    return float(score(performance_index(problem, np.asarray(lambdas, float)), J_scale(problem)))
 
 
 @functools.cache

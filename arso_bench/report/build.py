@@ -11,7 +11,7 @@ from collections import Counter
 
 from ..harness.store import Store
 from ..harness.sweep import store_facts
-from . import card, dominance, easel, figures, protocol, statistics, tables
+from . import card, dominance, easel, figures, held_out, protocol, statistics, tables
 from .cells import best_scores
 from .families import families_table
 from .runtimes import DISTANCES, ECDF_DISTANCES, as_arrays, label, summary
@@ -71,7 +71,8 @@ def build(directory, jobs: int | None = None) -> dict:
                 links.append(f"![{caption}](figures/{path.name})\n\n*{caption} "
                              f"({len(runs)} runs)*")
         parts.append("### Figures\n\n" + "\n\n".join(links))
-    parts += [record["body"], dominance.section(records), card.section(records),
+    parts += [record["body"], dominance.section(records), held_out.section(records),
+              card.section(records),
               _endings(records), _errors(records)]
     text = "\n\n".join(p for p in parts if p) + "\n"
     paths += easel.draw(pending, jobs)
