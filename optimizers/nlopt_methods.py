@@ -20,18 +20,20 @@ Each row of ALGORITHMS becomes one registered name. What every row shares:
   forced stop as a generic failure). Before it, the result codes of a search that ended
   without success, ROUNDOFF_LIMITED and FAILURE (e.g. a line search that found no descent
   on the penalty plateau), end the run as "done" with the best so far, as does a
-  non-finite point proposed by NLopt (COBYLA's, by roundoff, with every tolerance off);
+  non-finite point proposed by NLopt (COBYLA's, by roundoff, with its tolerances off);
   NLopt's other exceptions (invalid arguments, out of memory) are errors of the run.
 
-Defaults. NLopt sets no stopping criterion by default (every tolerance 0, off), and so does
-the plugin, as the protocol of record keeps every method's own (``docs/benchmarking.md``):
-a method ends when its own internal test does (a trust region or simplex that cannot
-shrink further, a line search without descent), or at the budget; the sweep restarts it if
-it ends first. ``xtol_rel``, ``xtol_abs``, ``ftol_rel`` and ``ftol_abs`` are options, with
-NLopt's meaning (the former defaults were ``xtol_rel=1e-10, ftol_abs=1e-12`` and a stall
-rule of ours that ended a local method gaining less than 1e-4 decades in 500 evaluations).
-``initial_step = 0.1`` for the local derivative-free methods is ours (0 keeps NLopt's own
-heuristic).
+Defaults. NLopt sets no stopping criterion ("all criteria are disabled by default", NLopt
+Reference, "Stopping criteria"), so the choice is ours, and the protocol of record makes it
+one rule (``docs/benchmarking.md``): the local methods, with and without derivatives, stop
+at ``xtol_rel = 1e-4``, the value NLopt's own tutorial sets and the test scipy's Nelder-Mead
+and Powell stop at by default, and the sweep restarts them when they stop before the
+budget; the global ones (DIRECT-L, CRS2) keep NLopt's none and run to the budget (a
+restarted DIRECT-L, deterministic, would only repeat itself). ``xtol_rel``, ``xtol_abs``,
+``ftol_rel`` and ``ftol_abs`` are options with NLopt's meaning (0 turns one off; the former
+defaults were ``xtol_rel=1e-10, ftol_abs=1e-12`` and a stall rule of ours that ended a local
+method gaining less than 1e-4 decades in 500 evaluations). ``initial_step = 0.1`` for the
+local derivative-free methods is ours (0 keeps NLopt's own heuristic).
 
 Measured on aircraft6 (budget 10,000, N = 2 and 4), failures that are the methods' own:
 COBYLA crawls along the valley floor sum(lambda) = 1, on which the common start lies
@@ -103,7 +105,7 @@ class NLoptOptimizer(Optimizer):
     """Common behaviour of the NLopt plugins; ``algorithm`` is set by :func:`nlopt_class`."""
 
     algorithm: Algorithm
-    defaults = dict(xtol_rel=0.0, xtol_abs=0.0, ftol_rel=0.0, ftol_abs=0.0, initial_step=0.1)
+    defaults = dict(xtol_rel=1e-4, xtol_abs=0.0, ftol_rel=0.0, ftol_abs=0.0, initial_step=0.1)
 
     def _run(self, objective, start, rng):
         o, algorithm = self.options, self.algorithm
@@ -160,8 +162,10 @@ class NLoptOptimizer(Optimizer):
 
 def nlopt_class(algorithm: Algorithm) -> type[NLoptOptimizer]:
     """The Optimizer subclass registered as ``algorithm.name``."""
+    local = algorithm.kind != "global"
     return type(algorithm.cls_name, (NLoptOptimizer,), dict(
         name=algorithm.name, algorithm=algorithm, summary=algorithm.summary,
+        defaults={**NLoptOptimizer.defaults, "xtol_rel": 1e-4 if local else 0.0},
         uses_gradient=algorithm.kind == "gradient", needs_bounds=algorithm.kind == "global",
         __module__=__name__,
         __doc__=f"{algorithm.summary}; see the module docstring for what all rows share."))

@@ -110,22 +110,27 @@ def test_schumer_steiglitz_adapts_its_step_on_a_bowl():
     assert np.sqrt(bowl.best) < 1e-3
 
 
-def test_nlopt_sets_no_tolerance_and_a_non_finite_point_ends_the_run_as_done():
-    """NLopt's defaults, every criterion off; COBYLA then shrinks its trust region until
-    its next point is NaN, on the oscillator at N = 2: the method's end, not an error."""
-    from arso_bench import optimize
-    from arso_bench.optimizers.nlopt_methods import NLoptOptimizer
+def test_nlopt_local_methods_stop_at_the_tutorials_tolerance_and_global_ones_never():
+    """xtol_rel = 1e-4 for the local methods, none for the global ones; with it off, COBYLA
+    shrinks its trust region until its next point is NaN (the oscillator at N = 2): the
+    method's end, not an error."""
+    from arso_bench import get_optimizer, optimize
 
-    assert {k: v for k, v in NLoptOptimizer.defaults.items() if "tol" in k} == dict(
-        xtol_rel=0.0, xtol_abs=0.0, ftol_rel=0.0, ftol_abs=0.0)
-    r = optimize("oscillator", "nlopt-cobyla", 2, seed=0, budget=10_000)
+    tolerances = {name: get_optimizer(name).options["xtol_rel"] for name in (
+        "nlopt-bobyqa", "nlopt-cobyla", "nlopt-slsqp", "nlopt-lbfgs", "nlopt-direct-l",
+        "nlopt-crs2-lm")}
+    assert tolerances == {"nlopt-bobyqa": 1e-4, "nlopt-cobyla": 1e-4, "nlopt-slsqp": 1e-4,
+                          "nlopt-lbfgs": 1e-4, "nlopt-direct-l": 0.0, "nlopt-crs2-lm": 0.0}
+    assert {k: v for k, v in get_optimizer("nlopt-bobyqa").options.items()
+            if "tol" in k and k != "xtol_rel"} == dict(xtol_abs=0.0, ftol_rel=0.0, ftol_abs=0.0)
+    r = optimize("oscillator", "nlopt-cobyla", 2, seed=0, budget=10_000,
+                 options=dict(xtol_rel=0.0))
     assert (r.status, r.message) == ("done", "NLopt proposed a non-finite point (roundoff)")
     assert r.evaluations < 10_000 and np.isfinite(r.lambdas).all() and r.score < -0.9
-    # A tolerance, when given, is NLopt's: BOBYQA stops by it, sooner.
-    tol = optimize("oscillator", "nlopt-bobyqa", 2, seed=0, budget=10_000,
-                   options=dict(xtol_rel=1e-4))
-    off = optimize("oscillator", "nlopt-bobyqa", 2, seed=0, budget=10_000)
-    assert tol.message == "NLopt XTOL_REACHED" and tol.evaluations < off.evaluations
+    tight = optimize("oscillator", "nlopt-bobyqa", 2, seed=0, budget=10_000,
+                     options=dict(xtol_rel=1e-10))
+    default = optimize("oscillator", "nlopt-bobyqa", 2, seed=0, budget=10_000)
+    assert default.message == "NLopt XTOL_REACHED" and default.evaluations < tight.evaluations
 
 
 def test_scipy_and_ipopt_stop_by_their_authors_tests():

@@ -30,8 +30,7 @@ def test_termination_ends_done_with_the_reason():
 
 @pytest.mark.parametrize("problem, name, says", [
     ("oscillator", "nelder-mead", "Optimization terminated successfully."),
-    ("oscillator", "nlopt-bobyqa", "NLopt ROUNDOFF_LIMITED"),
-    ("oscillator", "nlopt-cobyla", "NLopt proposed a non-finite point (roundoff)"),
+    ("oscillator", "nlopt-bobyqa", "NLopt XTOL_REACHED"),
     ("oscillator", "lbfgsb", "CONVERGENCE"),
     ("oscillator", "ipopt", "ipopt: Solve_Succeeded"),
     ("oscillator", "schumer-steiglitz", "step size below s_min = 0.1"),
