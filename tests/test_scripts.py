@@ -95,11 +95,14 @@ def test_claim_13_milne_reynolds_calls_the_rhs_250_times_against_60(tmp_path):
 
 
 @pytest.mark.process
-def test_claim_14_exponents_from_the_kept_summary(tmp_path):
-    out = run(tmp_path, "reproduce_claim_14", "--summary", str(RESULTS / "summary.csv"))
-    k = {line.split()[0]: float(line.split()[-1]) for line in out.splitlines()}
-    assert k["nlopt-crs2-lm"] == 1.76 and k["nelder-mead"] == 3.71
-    assert k["ipopt"] == 1.63 and k["nlopt-slsqp"] == 0.47
+def test_claims_14_and_27_from_the_kept_summaries_rewrite_the_kept_file(tmp_path):
+    out = run(tmp_path, "reproduce_claim_14", "--summary", str(RESULTS / "summary.csv"),
+              "--summary", str(RESULTS / "n5-8" / "summary.csv"))
+    kept = (RESULTS / "reproduction" / "claim_14.txt").read_text()
+    # The first line is the command, with the paths as given.
+    assert out.splitlines()[1:] == kept.splitlines()[1:]
+    assert [line.split(":")[0] for line in kept.splitlines() if line.startswith("N = ")] == \
+        ["N = 5", "N = 6", "N = 7", "N = 8"]
 
 
 @pytest.mark.process
