@@ -266,3 +266,29 @@ def test_the_report_judges_each_run_against_the_reference(table):
         assert f"| {o} | 3 | {' | '.join(map(str, counts))} | {hv:.4g} |" in text
     head = protocol.section(records)
     assert "6 runs from their seed's own start" in head and "reference: nelder-mead" in head
+
+
+def test_a_run_records_its_settings_and_a_resume_under_other_defaults_is_refused(tmp_path):
+    import json
+
+    from arso_bench.harness.store import Store, StoreError
+    from arso_bench.harness.sweep import check_settings
+    from arso_bench.report.protocol import section
+
+    spec = RunSpec("oscillator", "nelder-mead", (("step", 0.2),), 2, 3, 60, instance=True)
+    record, _ = run(spec)
+    assert record["settings"] == {"adaptive": False, "fatol": 1e-4, "step": 0.2,
+                                  "xatol": 1e-4}
+    assert "| nelder-mead[step=0.2] | adaptive=False, fatol=0.0001, step=0.2, xatol=0.0001 |" \
+        in section([record])
+    (tmp_path / "s").mkdir()
+    (tmp_path / "s" / "runs.jsonl").write_text(json.dumps(record) + "\n")
+    check_settings(Store(tmp_path / "s"))  # the same install: passes
+    older = dict(record, settings=dict(record["settings"], xatol=1e-10))
+    (tmp_path / "s" / "runs.jsonl").write_text(json.dumps(older) + "\n")
+    with pytest.raises(StoreError, match=r"runs of nelder-mead made with xatol=1e-10 where "
+                                         r"this install has xatol=0\.0001"):
+        check_settings(Store(tmp_path / "s"))
+    del older["settings"]  # a store from before records held them
+    (tmp_path / "s" / "runs.jsonl").write_text(json.dumps(older) + "\n")
+    check_settings(Store(tmp_path / "s"))

@@ -7,7 +7,8 @@ was given in ``start``, every run its start's score in ``start_score`` and how o
 restarted in ``restarted``, its calls by kind in ``calls``; its charges, if not the counted
 ones, are ``costs``, and a run that made derivative calls records the measured model's rates
 of this machine in ``measured_costs`` (:mod:`arso_bench.harness.costs`), so that the report
-can charge it under both models; a run with held-out instances (``spec.held_out``) stores its
+can charge it under both models; every run the method's options with their defaults
+(``settings``), so that a store says what each method ran with; a run with held-out instances (``spec.held_out``) stores its
 final operator's score on each of them in ``held_out_scores``. Only ``wall_seconds``, ``finished``, ``host`` and the trace's
 ``seconds`` depend on the machine; every other field is a function of the spec.
 
@@ -21,6 +22,7 @@ from __future__ import annotations
 
 import dataclasses
 import functools
+import json
 import math
 import socket
 import time
@@ -121,6 +123,7 @@ def execute(spec: RunSpec) -> tuple[dict, dict]:
         record["start"] = [float(v) for v in family.lambdas(objective.start)]
     record["start_score"] = number(f0)
     record["restarted"] = restarts
+    record["settings"] = settings(method)
     if spec.held_out and result.lambdas:
         record["held_out_scores"] = {name: number(judged(name, result.lambdas))
                                      for name in spec.held_out}
@@ -133,6 +136,12 @@ def execute(spec: RunSpec) -> tuple[dict, dict]:
     record["setup_cpu_seconds"] = setup
     record["cpu_seconds"] = time.process_time() - cpu - setup - result.audit_cpu_seconds
     return record, trace
+
+
+def settings(method) -> dict:
+    """The method's options with its defaults filled in, as JSON holds them: what a record
+    was made with, whatever the defaults of a later version."""
+    return json.loads(json.dumps(method.options, sort_keys=True, default=repr))
 
 
 def judged(name: str, lambdas) -> float:

@@ -60,6 +60,35 @@ def check_plan(specs: list[RunSpec], store: Store):
                      f"({examples}); {hint}, or use another --out")
 
 
+def check_settings(store: Store):
+    """A StoreError, one line, if the store holds runs made with other settings than this
+    install gives the same optimizer and options (a default changed between versions):
+    resumed, its cells would mix the two. Records from before runs held their settings pass.
+    """
+    from ..registry import get_optimizer
+    from .record import settings
+
+    now: dict = {}
+    for r in store.records:
+        stored = r.get("settings")
+        key = (r["optimizer"], canonical(r["options"]))
+        if stored is None:
+            continue
+        if key not in now:
+            try:
+                now[key] = settings(get_optimizer(r["optimizer"], **r["options"]))
+            except Exception:  # not installed here: the sweep says so for its own runs
+                now[key] = stored
+        changed = sorted(k for k in set(stored) | set(now[key])
+                         if stored.get(k) != now[key].get(k))
+        if changed:
+            k = changed[0]
+            raise StoreError(f"{store.directory} holds runs of {r['optimizer']} made with "
+                             f"{k}={stored.get(k)!r} where this install has "
+                             f"{k}={now[key].get(k)!r}; resume with the version that made "
+                             f"them, or use another --out")
+
+
 def _values(specs: list[RunSpec], field: str) -> str:
     shown = sorted({canonical(dict(s.options) if field == "options" else getattr(s, field))
                     for s in specs})
@@ -92,6 +121,7 @@ def sweep(specs: list[RunSpec], store: Store, executor, *, session: dict,
         done now, errors, and whether it completed (False if interrupted or failed).
     """
     check_plan(specs, store)
+    check_settings(store)
     done = store.done - (store.errors if retry_errors else set())
     todo = [s for s in specs if s.run_id not in done]
     before = [r for r in store.records if r["run_id"] in done]

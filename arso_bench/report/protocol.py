@@ -25,7 +25,8 @@ def section(records: list[dict]) -> str:
     if not records:
         return ""
     return "\n\n".join(p for p in ("## Protocol", _starts(records), _restarts(records),
-                                   _bases(records), _beaten(records)) if p)
+                                   _settings(records), _bases(records), _beaten(records))
+                       if p)
 
 
 def _starts(records: list[dict]) -> str:
@@ -59,6 +60,21 @@ def _restarts(records: list[dict]) -> str:
         return head + " No run was restarted."
     return head + "\n\n" + markdown(["optimizer", "N", "median restarts", "most",
                                      "runs restarted"], rows)
+
+
+def _settings(records: list[dict]) -> str:
+    """Each method's options with its defaults, as its runs recorded them."""
+    by = defaultdict(set)
+    for r in records:
+        if r.get("settings") is not None:
+            by[label(r)].add(", ".join(f"{k}={v}" for k, v in sorted(r["settings"].items())))
+    if not by:
+        return ("Settings: not recorded (a store made before each run held its method's "
+                "options with their defaults).")
+    rows = [[o, "; ".join(sorted(v)) or "(none)"] for o, v in sorted(by.items())]
+    return ("Settings: each method's options with its defaults, as its runs recorded them "
+            "(the stopping tests are its authors', `docs/benchmarking.md`).\n\n"
+            + markdown(["optimizer", "settings"], rows))
 
 
 def _bases(records: list[dict]) -> str:
