@@ -21,7 +21,14 @@ _TINY = 1e-300
 
 
 def J_scale(problem: Problem) -> np.ndarray:
-    """J of forward difference, the score's unit per state (cached on the problem)."""
+    """J of forward difference, the score's unit per state (cached on the problem).
+
+    Where forward difference aborts (on ``dc-motor-stiff`` and ``spring-chain`` at their own
+    T) it gives no unit, and a state is scaled by 1, its own units: scores there add decades
+    of different units, and compare operators of that problem with each other only.
+    ``results/signal_scales.txt`` gives each suite system's error against its own signal,
+    a unit that exists everywhere.
+    """
     cache = problem._cache
     if cache.J_scale is None:
         J = performance_index(problem, np.array([1.0]))

@@ -144,3 +144,10 @@ def test_box_shares_quick_rewrites_the_kept_aircraft6_rows(tmp_path):
     rows = [line for line in out if line.startswith("aircraft6:input1")]
     assert len(rows) == 2 and rows == kept_rows(RESULTS / "box_shares.txt", "aircraft6:input1")
 
+
+@pytest.mark.process
+def test_signal_scales_quick_rewrites_the_kept_aircraft6_rows(tmp_path):
+    out = run(tmp_path, "signal_scales", "--quick").splitlines()
+    assert out[0] == "python scripts/signal_scales.py --quick"
+    rows = [line for line in out if line.startswith("aircraft6:")]
+    assert len(rows) == 2 and rows == kept_rows(RESULTS / "signal_scales.txt", "aircraft6:")
