@@ -44,14 +44,14 @@ def standard() -> Suite:
     cells = tuple((f"{name}:{inst}", range(1, 9)) for name in SYSTEMS for inst in INSTANCES)
     return Suite("standard", cells, per_N=100, seeds=15, family="consistent", held_out=True,
                  summary=f"{len(SYSTEMS)} systems x {len(INSTANCES)} inputs, N = 1-8, "
-                         "budget 100 N, 15 seeds")
+                         "budget 100 N, 15 seeds, consistent family, judged on held-out inputs")
 
 
 def standard_quick() -> Suite:
     cells = tuple((f"{name}:input1", (1, 2, 4, 8)) for name in SYSTEMS)
     return Suite("standard-quick", cells, per_N=100, seeds=15, family="consistent",
                  summary=f"{len(SYSTEMS)} systems, input1, N = 1, 2, 4, 8, budget 100 N, "
-                         "15 seeds")
+                         "15 seeds, consistent family")
 
 
 def hard() -> Suite:
@@ -62,4 +62,4 @@ def hard() -> Suite:
         cells += [(name if t == T else f"{name}@{t:g}", range(1, 5)) for t in periods]
     return Suite("hard", tuple(cells), per_N=200, seeds=15, family="consistent",
                  summary=f"{len(HARD)} hard cases at T/2, T and 2T, N = 1-4, budget 200 N, "
-                         "15 seeds")
+                         "15 seeds, consistent family")
