@@ -44,7 +44,7 @@ class Suite:
     held_out : bool
         Judge each run's final operator also on the suite's other instances of the same
         system and period (other inputs: tuned on one, judged on the others); each record
-        then holds its score on each of them (``held_out``).
+        then holds its score on each of them (``held_out_scores``).
     """
 
     name: str

@@ -117,7 +117,7 @@ class NLoptOptimizer(Optimizer):
             if raised:
                 return PENALTY
             if not np.isfinite(lam).all():
-                # With every tolerance off, COBYLA's trust region can shrink until its next
+                # With its tolerances off, COBYLA's trust region can shrink until its next
                 # point is NaN: the method's own end, by roundoff, not an error of the run.
                 raised.append(Termination("NLopt proposed a non-finite point (roundoff)"))
                 opt.force_stop()

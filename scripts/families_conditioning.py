@@ -2,9 +2,10 @@
 
 For aircraft6, the oscillator and vanderpol at N = 2 and 3, in the families free, consistent
 and order:2 (those with a free parameter left), Nelder-Mead tunes the operator (seed 0,
-budget 3,000, run to xatol = 1e-10 and fatol = 1e-12) and CasADi's exact Hessian of the score, chained through the family's map, is
-taken at its optimum; the script prints one Markdown row per cell: best score, lambdas, the
-Hessian's eigenvalues in the family's parameters theta and their ratio. ``--quick`` takes the
+budget 3,000, run to xatol = 1e-10 and fatol = 1e-12) and CasADi's exact Hessian of the
+score, chained through the family's map, is taken at its optimum; the script prints one
+Markdown row per cell: best score, lambdas, the Hessian's eigenvalues in the family's
+parameters theta and their ratio. ``--quick`` takes the
 oscillator at N = 2 alone.
 """
 import numpy as np

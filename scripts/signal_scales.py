@@ -35,7 +35,8 @@ def row(name: str, width: int) -> str:
 
 
 def main():
-    parser = command_line(__doc__, RESULTS / "signal_scales.txt", quick="every system but aircraft6")
+    parser = command_line(__doc__, RESULTS / "signal_scales.txt",
+                          quick="every system but aircraft6")
     args = parser.parse_args()
     names = [f"{s}:{i}" for s in SYSTEMS for i in ("input1", "random-1")] + list(HARD)
     width = max(len(n) for n in names)

@@ -84,7 +84,7 @@ def add_arguments(parser):
     parser.add_argument("--family", type=family_names,
                         help="comma-separated search spaces: free, consistent, order:P "
                              "(P < every N); each one a column of the report (default: free; "
-                             "with --suite the suite's own, in its cells' boxes)")
+                             "with --suite the suite's own)")
     parser.add_argument("--suite", type=parse.name("suite"), metavar="NAME",
                         help="run a registered suite (see `list`): its instances, N, budget "
                              "rule and seeds; --problems, --params and --budget then stay unset, "

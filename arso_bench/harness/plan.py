@@ -207,12 +207,12 @@ def plan_suite(suite, optimizers: Sequence[tuple[str, dict]], *, entropy: int = 
         rates = {(p, N): costs(cost_model, get_problem(p), int(N))
                  for p, Ns in suite.cells for N in Ns}
     for seed, (problem, Ns) in product(run_seeds, suite.cells):
-        judged = held_out(suite, problem) if suite.held_out else ()
+        others = held_out(suite, problem) if suite.held_out else ()
         for N, (name, options) in product(Ns, optimizers):
             for family in families or [suite.family_at(N)]:
                 yield RunSpec(problem, name, frozen_options(options), int(N), seed,
                               suite.budget(N), None, family, rates.get((problem, N)),
-                              instances, restarts, judged)
+                              instances, restarts, others)
 
 
 def held_out(suite, problem: str) -> tuple[str, ...]:

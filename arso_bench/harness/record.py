@@ -8,9 +8,11 @@ restarted in ``restarted``, its calls by kind in ``calls``; its charges, if not 
 ones, are ``costs``, and a run that made derivative calls records the measured model's rates
 of this machine in ``measured_costs`` (:mod:`arso_bench.harness.costs`), so that the report
 can charge it under both models; every run the method's options with their defaults
-(``settings``), so that a store says what each method ran with; a run with held-out instances (``spec.held_out``) stores its
-final operator's score on each of them in ``held_out_scores``. Only ``wall_seconds``, ``finished``, ``host`` and the trace's
-``seconds`` depend on the machine; every other field is a function of the spec.
+(``settings``), so that a store says what each method ran with; a run with held-out
+instances (``spec.held_out``) stores its final operator's score on each of them in
+``held_out_scores``. Only ``wall_seconds``, ``finished``, ``host`` and the trace's
+``seconds`` depend on the machine; every other field is a function of the spec and of the
+installed version.
 
 The stored trace keeps the objective's trace points that lower the best score by at least
 TRACE_STEP decades, and the last point: methods that creep (a change of 1e-12 at every

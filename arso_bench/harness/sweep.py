@@ -71,9 +71,9 @@ def check_settings(store: Store):
     now: dict = {}
     for r in store.records:
         stored = r.get("settings")
-        key = (r["optimizer"], canonical(r["options"]))
         if stored is None:
             continue
+        key = (r["optimizer"], canonical(r["options"]))
         if key not in now:
             try:
                 now[key] = settings(get_optimizer(r["optimizer"], **r["options"]))
