@@ -31,7 +31,7 @@ class ProblemCache:
     compiled_error : float or None
         The compiled rhs's largest relative difference (``engine.validate.check_compiled``).
     J_scale : array (n,) or None
-        J of forward difference, the score's unit (``scoring.J_scale``).
+        Each state's signal, the score's unit (``scoring.J_scale``).
     J_functions : dict N -> casadi.Function
         ``engine.symbolic.J_function``.
     score_expressions : dict (N, scale) -> (casadi.SX, casadi.SX)

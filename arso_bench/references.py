@@ -7,9 +7,10 @@ long runs of several methods (``python -m arso_bench references``: multistart SL
 Nelder-Mead with restarts and CMA-ES, 10^5 evaluations each, by default), kept with its
 lambdas, J, the method and run that found it, the command and the date.
 
-A reference belongs to the problem as it was when it was made: each entry keeps J of forward
-difference on the problem (the score's unit), and an entry whose problem now gives another
-J (relative difference above STALE_RTOL) is stale: :func:`reference` refuses it in one line
+A reference belongs to the problem as it was when it was made: each entry keeps the score's
+unit on the problem (``J_scale``, each state's signal, :func:`arso_bench.scoring.J_scale`),
+and an entry whose problem now gives another unit (relative difference above STALE_RTOL) is
+stale: :func:`reference` refuses it in one line
 that names the command to refresh the table. The table is ``problems/references.json``
 beside the built-in problems; a problem with no entry gets its targets from the store's own
 best (and the report says so).
@@ -24,7 +25,7 @@ from pathlib import Path
 import numpy as np
 
 TABLE = Path(__file__).resolve().parent / "problems" / "references.json"
-SCHEMA = "arso-bench/references/1"
+SCHEMA = "arso-bench/references/2"
 STALE_RTOL = 1e-9
 REFRESH = "python -m arso_bench references"
 
@@ -43,7 +44,7 @@ class Reference:
     score: float
     lambdas: tuple[float, ...]
     J: tuple[float, ...]
-    J_fd: tuple[float, ...]
+    J_scale: tuple[float, ...]
     optimizer: str
     run_id: str
     evaluations: int
@@ -71,7 +72,7 @@ def load(path: str | None = None) -> dict[str, Reference]:
     if data.get("schema") != SCHEMA:
         raise ValueError(f"{file}: not a reference table ({SCHEMA}); make one with {REFRESH}")
     return {k: Reference(**{**e, "lambdas": tuple(e["lambdas"]), "J": tuple(e["J"]),
-                            "J_fd": tuple(e["J_fd"])}) for k, e in data["references"].items()}
+                            "J_scale": tuple(e["J_scale"])}) for k, e in data["references"].items()}
 
 
 def reference(problem: str, N: int, family: str = "free",
@@ -80,20 +81,20 @@ def reference(problem: str, N: int, family: str = "free",
     return load(path).get(key_of(problem, N, family))
 
 
-def check(ref: Reference, J_fd) -> None:
-    """A StaleReference, one line, if ``J_fd`` (forward difference's J on the problem now)
-    is not the one the reference was made on."""
-    now, then = np.asarray(J_fd, float), np.asarray(ref.J_fd, float)
+def check(ref: Reference, J_scale) -> None:
+    """A StaleReference, one line, if ``J_scale`` (the score's unit on the problem now) is
+    not the one the reference was made on."""
+    now, then = np.asarray(J_scale, float), np.asarray(ref.J_scale, float)
     if now.shape != then.shape or not np.allclose(now, then, rtol=STALE_RTOL, atol=0):
         raise StaleReference(f"the reference of {key_of(*ref.key)} was made on another "
-                             f"version of {ref.problem} (its forward-difference J differs); "
+                             f"version of {ref.problem} (its score's unit differs); "
                              f"refresh the table with {REFRESH}")
 
 
 def write(references: dict[str, Reference], path: str | Path) -> None:
     """Write ``references`` as a table, keys sorted, one entry a block."""
     entries = {k: {**r.__dict__, "lambdas": list(r.lambdas), "J": list(r.J),
-                   "J_fd": list(r.J_fd)} for k, r in sorted(references.items())}
+                   "J_scale": list(r.J_scale)} for k, r in sorted(references.items())}
     Path(path).write_text(json.dumps({"schema": SCHEMA, "references": entries}, indent=1)
                           + "\n")
     load.cache_clear()

@@ -3,37 +3,59 @@
 Success rule (Beale & Cook 1978, Sec. III): a trial succeeds iff no component of J grows and
 at least one shrinks. Scalar methods need one number; ours is
 
-    score(lambda) = mean_i log10(J_i(lambda) / J_i(forward difference)),
+    score(lambda) = mean_i log10(J_i(lambda) / s_i),   s_i = sqrt(1/M sum_k (x*_i(k) - x*_i(0))^2),
 
-decades better (negative) or worse than forward difference, scale-free per state (our choice;
-the paper uses only the vector rule). An aborted trial scores +inf.
+each state's RMS error in decades of its own signal s_i, the RMS excursion of the reference
+from its initial value over the samples J counts (our choice; the paper uses only the vector
+rule). s_i is the error of an operator that does not integrate at all (lambda = 0 holds x at
+x(0)), so 0 decades is an error as large as the signal on every system, -2 is 1 % of it,
+and a state with J_i > s_i is not integrating (:func:`not_integrating`). Forward difference
+is an operator like any other on this scale, not its zero. An aborted trial scores +inf.
 """
 from __future__ import annotations
 
 import numpy as np
 
 from .engine import lazy_jit
-from .engine.simulation import performance_index
+from .engine.simulation import reference
 from .problem import Problem
+
+# The score in words, for the tables and prints that show it.
+MEANING = ("mean over states of log10(J_i / s_i), s_i the state's signal (RMS excursion of "
+           "its reference from x(0)): 0 is an error as large as the signal, -2 is 1 % of it")
 
 # A component that is exactly zero would score -inf and win every comparison by itself.
 _TINY = 1e-300
 
 
 def J_scale(problem: Problem) -> np.ndarray:
-    """J of forward difference, the score's unit per state (cached on the problem).
+    """Each state's signal s_i, the score's unit (cached on the problem; see the module).
 
-    Where forward difference aborts (on ``dc-motor-stiff`` and ``spring-chain`` at their own
-    T) it gives no unit, and a state is scaled by 1, its own units: scores there add decades
-    of different units, and compare operators of that problem with each other only.
-    ``results/signal_scales.txt`` gives each suite system's error against its own signal,
-    a unit that exists everywhere.
+    A state whose reference never leaves x(0) has no signal: it is scaled by 1, its own
+    units (ours; no built-in problem has one, ``results/signal_scales.txt``), and
+    :func:`still_states` names it, so that ``evaluate`` can say so.
     """
     cache = problem._cache
     if cache.J_scale is None:
-        J = performance_index(problem, np.array([1.0]))
-        cache.J_scale = np.where(np.isfinite(J) & (J > 0), J, 1.0)
+        ref = reference(problem)
+        s = np.sqrt(np.mean((ref[1:] - ref[0]) ** 2, axis=0))
+        cache.J_scale = np.where(s > 0, s, 1.0)
+        cache.J_scale.flags.writeable = False
     return cache.J_scale
+
+
+def still_states(problem: Problem) -> list[str]:
+    """The names of the states whose reference never moves (no signal to measure against)."""
+    ref = reference(problem)
+    return [st.name for st, moves in zip(problem.states, np.any(ref[1:] != ref[0], axis=0))
+            if not moves]
+
+
+def not_integrating(J: np.ndarray, scale: np.ndarray) -> list[int]:
+    """The states (indices) whose error exceeds their signal: the operator does worse there
+    than one that holds the state still. All of them for an aborted trial."""
+    J = np.asarray(J, dtype=float)
+    return [i for i in range(J.size) if not J[i] <= scale[i]]
 
 
 @lazy_jit.njit(nogil=True)

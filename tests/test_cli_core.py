@@ -1,5 +1,6 @@
 """The commands of the core engine: list, evaluate, bench, as a user runs them."""
 import json
+import math
 
 import pytest
 
@@ -33,6 +34,27 @@ def test_evaluate_milne_reynolds_costs_two_evaluations_per_step():
               "--json")
     r = json.loads(out.stdout)["results"][0]
     assert r["derivative_evals_per_second"] == 8.0 and not r["aborted"]
+
+
+def test_evaluate_scores_each_operator_against_the_signal_and_names_what_it_does_not_integrate():
+    out = cli("evaluate", "--problem", "oscillator", "--operators", "fd,ab2", "--lambdas", "0",
+              "--json")
+    assert out.returncode == 0, out.stderr
+    doc = json.loads(out.stdout)
+    signal = doc["signal"]
+    for r in doc["results"]:
+        J = r["J"]
+        assert r["score"] == pytest.approx(
+            sum(math.log10(J[s] / signal[s]) for s in J) / len(J), abs=1e-12)
+        assert r["not_integrating"] == [s for s in J if J[s] > signal[s]]
+    held = doc["results"][-1]  # lambda = 0 holds x at x(0): its error is the signal itself
+    assert held["score"] == pytest.approx(0.0, abs=1e-12) and held["not_integrating"] == []
+    slow = json.loads(cli("evaluate", "--problem", "oscillator", "--operators", "",
+                      "--lambdas", "0.3", "--json").stdout)["results"][0]
+    assert slow["score"] > 0 and slow["not_integrating"] == ["y", "v"]
+    text = cli("evaluate", "--problem", "oscillator", "--operators", "", "--lambdas", "0.3")
+    assert "lambdas does not integrate y, v: its error there exceeds the signal" in text.stdout
+    assert "score [decades]" in text.stdout
 
 
 @pytest.mark.slow

@@ -184,7 +184,7 @@ def test_pareto(tmp_path):
                       "--weights", "5", "--json"))
     assert r["N"] == 2 and r["set"]["count"] >= 1
     # Every point of the set beats forward difference on every state.
-    assert all(max(J[i] / r["J_fd"][i] for i in range(2)) < 1 for J in r["set"]["J"])
+    assert all(max(J[i] / r["J_scale"][i] for i in range(2)) < 1 for J in r["set"]["J"])
 
 
 @pytest.mark.process
@@ -221,7 +221,7 @@ def test_references_writes_the_best_point_and_keeps_a_better_one(tmp_path):
     assert again == entry
     # An entry made on another version of the problem (another J of forward difference) is
     # stale: replaced by this command's best, however much better it scored.
-    table["references"]["oscillator N=2 free"]["J_fd"][0] *= 2
+    table["references"]["oscillator N=2 free"]["J_scale"][0] *= 2
     (tmp_path / "refs.json").write_text(json.dumps(table))
     done = cli(tmp_path, *args, "--budget", "20")
     assert done.returncode == 0 and "was made on another version of oscillator" in done.stderr

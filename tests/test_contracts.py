@@ -165,21 +165,29 @@ def test_summary_row_by_hand():
     assert y["variant"] is None and x["problem"] == "p" and x["N"] == 2
 
 
-def test_J_scale_is_forward_difference_and_one_where_that_is_zero():
-    from arso_bench.scoring import J_scale
+def test_J_scale_is_the_signal_and_one_for_a_state_that_never_moves():
+    from arso_bench.scoring import J_scale, still_states
     p = Problem("decay-still", (State("x"), State("c")), lambda x, u: (-x[0], 0.0),
                 lambda t: (0.0,), x0=(1.0, 2.0), T=0.5, horizon=3.0)
-    fd = performance_index(p, [1.0])
-    assert fd[0] > 0 and fd[1] == 0.0
-    assert list(J_scale(p)) == [fd[0], 1.0]
+    # x* = exp(-t) on t = 0.5, 1, ..., 3: the RMS of its excursion 1 - exp(-t) from x(0).
+    t = 0.5 * np.arange(1, 7)
+    assert J_scale(p)[0] == pytest.approx(np.sqrt(np.mean((1 - np.exp(-t)) ** 2)), rel=1e-6)
+    assert J_scale(p)[1] == 1.0 and still_states(p) == ["c"]
+    # The error of holding x at x(0), lambda = 0: the operator that does not integrate.
+    assert performance_index(p, [0.0])[0] == pytest.approx(J_scale(p)[0], rel=1e-12)
 
 
-def test_J_scale_of_an_aborted_forward_difference_is_one():
-    from arso_bench.scoring import J_scale
+def test_J_scale_exists_where_forward_difference_aborts():
+    from arso_bench.scoring import J_scale, not_integrating, score
     stiff = Problem("stiff", (State("x", bound=100.0),), lambda x, u: (-10.0 * x[0],),
                     lambda t: (0.0,), x0=(1.0,), T=0.5, horizon=3.0)
     assert np.isinf(performance_index(stiff, [1.0])).all()  # fd multiplies x by -4 per step
-    assert list(J_scale(stiff)) == [1.0]
+    # x* = exp(-10 t) is 1 - x* ~ 1 from x(0) at every sample after the start.
+    assert J_scale(stiff)[0] == pytest.approx(1.0, abs=1e-2)
+    assert not_integrating(performance_index(stiff, [1.0]), J_scale(stiff)) == [0]
+    held = performance_index(stiff, [0.0])
+    assert score(held, J_scale(stiff)) == pytest.approx(0.0, abs=1e-12)
+    assert not_integrating(held, J_scale(stiff)) == []
 
 
 def test_named_operator_table():

@@ -121,4 +121,4 @@ def test_optimize_prints_lambdas_in_full_and_their_consistency(capsys):
     out = capsys.readouterr().out
     assert f"lambda = {', '.join(repr(v) for v in r['lambdas'])}\n" in out
     assert f"sum(lambda) - 1 = {r['consistency']:.3g}\n" in out
-    assert "decades vs forward difference" in out
+    assert "decades of signal" in out

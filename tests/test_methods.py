@@ -112,9 +112,9 @@ def test_schumer_steiglitz_adapts_its_step_on_a_bowl():
 
 def test_nlopt_local_methods_stop_at_the_tutorials_tolerance_and_global_ones_never():
     """xtol_rel = 1e-4 for the local methods, none for the global ones; with it off, COBYLA
-    shrinks its trust region until its next point is NaN (the oscillator at N = 2): the
-    method's end, not an error."""
-    from arso_bench import get_optimizer, optimize
+    shrinks its trust region until its next point is NaN (cstr at N = 2): the method's end,
+    not an error."""
+    from arso_bench import J_scale, get_optimizer, get_problem, optimize, performance_index, score
 
     tolerances = {name: get_optimizer(name).options["xtol_rel"] for name in (
         "nlopt-bobyqa", "nlopt-cobyla", "nlopt-slsqp", "nlopt-lbfgs", "nlopt-direct-l",
@@ -123,10 +123,11 @@ def test_nlopt_local_methods_stop_at_the_tutorials_tolerance_and_global_ones_nev
                           "nlopt-lbfgs": 1e-4, "nlopt-direct-l": 0.0, "nlopt-crs2-lm": 0.0}
     assert {k: v for k, v in get_optimizer("nlopt-bobyqa").options.items()
             if "tol" in k and k != "xtol_rel"} == dict(xtol_abs=0.0, ftol_rel=0.0, ftol_abs=0.0)
-    r = optimize("oscillator", "nlopt-cobyla", 2, seed=0, budget=10_000,
-                 options=dict(xtol_rel=0.0))
+    r = optimize("cstr", "nlopt-cobyla", 2, seed=0, budget=10_000, options=dict(xtol_rel=0.0))
     assert (r.status, r.message) == ("done", "NLopt proposed a non-finite point (roundoff)")
-    assert r.evaluations < 10_000 and np.isfinite(r.lambdas).all() and r.score < -0.9
+    cstr = get_problem("cstr")
+    ab2 = score(performance_index(cstr, np.array([1.5, -0.5])), J_scale(cstr))
+    assert r.evaluations < 10_000 and np.isfinite(r.lambdas).all() and r.score < ab2
     tight = optimize("oscillator", "nlopt-bobyqa", 2, seed=0, budget=10_000,
                      options=dict(xtol_rel=1e-10))
     default = optimize("oscillator", "nlopt-bobyqa", 2, seed=0, budget=10_000)

@@ -121,12 +121,12 @@ def test_refinement_beats_the_grid(oscillator, pset):
 
 
 def test_uniform_improvement(oscillator, pset):
-    log_J = log_J_function(oscillator, pset.J_fd)
-    margin, found = uniform_improvement(oscillator, log_J, ADAMS_BASHFORTH_2, pset.J_fd)
+    log_J = log_J_function(oscillator, pset.J_scale)
+    margin, found = uniform_improvement(oscillator, log_J, ADAMS_BASHFORTH_2, pset.J_scale)
     assert margin > 0.1
-    f_found = np.log10(performance_index(oscillator, found) / pset.J_fd)
+    f_found = np.log10(performance_index(oscillator, found) / pset.J_scale)
     assert dominance_margin(f_found, pset.f) < 1e-6  # the set holds what beats AB2
-    margin, _ = uniform_improvement(oscillator, log_J, pset.minimisers[0], pset.J_fd)
+    margin, _ = uniform_improvement(oscillator, log_J, pset.minimisers[0], pset.J_scale)
     assert margin < 1e-8
 
 
@@ -172,7 +172,7 @@ def test_cli_hypervolume_per_optimizer(tmp_path, capsys, oscillator, pset):
 
     with pytest.warns(UserWarning, match="truncated"):
         runs = {r.optimizer: r for r in final_points(read_runs(path), oscillator)}
-    f = lambda lam: np.log10(performance_index(oscillator, np.array(lam)) / pset.J_fd)
+    f = lambda lam: np.log10(performance_index(oscillator, np.array(lam)) / pset.J_scale)
     alpha, beta = runs["alpha"], runs["beta"]
     assert list(alpha.seeds) == [1, 2, 3, 9] and list(alpha.stale) == [False] * 3 + [True]
     single = [hypervolume(f(other)), hypervolume(f(good)), 0.0]
@@ -181,7 +181,10 @@ def test_cli_hypervolume_per_optimizer(tmp_path, capsys, oscillator, pset):
     assert alpha.hypervolume_median == pytest.approx(np.median(single))
     assert alpha.hypervolume_union == pytest.approx(hypervolume(np.vstack([f(good), f(other)])))
     assert alpha.hypervolume_union > max(single)
-    np.testing.assert_allclose(beta.hypervolume_runs, [0.0, hypervolume(f([1.5, -0.5]))])
+    # Forward difference integrates both states of the oscillator (f < 0): it covers a box.
+    assert (f([1.0, 0.0]) < 0).all()
+    np.testing.assert_allclose(beta.hypervolume_runs,
+                               [hypervolume(f([1.0, 0.0])), hypervolume(f([1.5, -0.5]))])
 
     assert main(["pareto", "--problem", "oscillator", "--grid", "40", "--weights", "8",
                  "--runs", str(path), "--json"]) == 0

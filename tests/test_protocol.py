@@ -136,9 +136,9 @@ def test_a_run_below_its_reference_is_flagged(table):
 
 
 def test_a_stale_reference_is_refused(table):
-    check(table, table.J_fd)
+    check(table, table.J_scale)
     with pytest.raises(StaleReference, match="python -m arso_bench references"):
-        check(table, np.array(table.J_fd) * (1 + 1e-6))
+        check(table, np.array(table.J_scale) * (1 + 1e-6))
     record = run(RunSpec("oscillator", "arso", (), 2, 1, 100, instance=True))[0]
     record["score"] += 1e-3  # scored against another forward difference
     assert cells.bases([record])[("oscillator", None, 2)][1] == "store"
@@ -257,7 +257,7 @@ def test_the_report_judges_each_run_against_the_reference(table):
                                        [2], 3, 400)]
     text = dominance.section(records)
     assert "### oscillator N=2" in text
-    fd = np.array(table.J_fd)
+    fd = np.array(table.J_scale)
     for o in ("arso", "nelder-mead"):
         runs = [r for r in records if r["optimizer"] == o]
         counts = [sum(dominance.verdict(r["J"], table.J) == v for r in runs)

@@ -24,10 +24,13 @@ def test_halving_T_doubles_the_cost_and_lowers_the_error(points):
 
 
 def test_one_scale_for_every_T(points):
-    # Forward difference at the problem's own T is the unit: score 0 there and only there.
-    assert points["ab1", 0.5].score == pytest.approx(0.0, abs=1e-12)
-    assert points["ab1", 0.25].score < 0 < points["ab1", 1.0].score
-    assert tuple(J_scale(get_problem("oscillator"))) == pytest.approx(points["ab1", 0.5].J)
+    # The signal at the problem's own T is the unit of every T: a point's score is its J
+    # against that one scale, whatever its own T samples.
+    unit = J_scale(get_problem("oscillator"))
+    for p in points.values():
+        if not p.aborted:
+            assert p.score == pytest.approx(np.mean(np.log10(np.array(p.J) / unit)), abs=1e-12)
+    assert points["ab1", 0.25].score < points["ab1", 0.5].score < points["ab1", 1.0].score
 
 
 def test_costs_and_aborts(points):

@@ -1,10 +1,11 @@
 """Where the optimizers' runs ended, per optimizer, and the hypervolume they dominate.
 
 Read from a store's ``runs.jsonl``: each record's final ``lambdas`` and ``J``, for one problem
-(input history included) and one N. In the normalised space f_i = log10(J_i / J_fd_i) with the
-reference point f = 0 (forward difference), a run's hypervolume is the volume of the box
-between its final point and the origin, zero if it is worse than forward difference on any
-state, aborted, or ended without a point (ours). An optimizer's seeds together dominate the
+(input history included) and one N. In the normalised space f_i = log10(J_i / s_i), s_i each
+state's signal (:func:`arso_bench.scoring.J_scale`), with the reference point f = 0 (every
+error as large as its signal), a run's hypervolume is the volume of the box between its
+final point and the origin, zero if it does not integrate some state (J_i > s_i), aborted,
+or ended without a point (ours). An optimizer's seeds together dominate the
 union of their boxes. A run whose recorded J its recorded lambdas no longer reproduce was
 made with another version of the problem; it is kept apart as stale and left out of both.
 
@@ -44,7 +45,7 @@ class FinalPoints:
     lambdas : ndarray, shape (R, N)
         NaN for a run that ended without a point.
     f : ndarray, shape (R, n)
-        log10(J / J_fd); +inf for an aborted run or one without a point.
+        log10(J / J_scale); +inf for an aborted run or one without a point.
     status : ndarray of str, shape (R,)
     stale : ndarray of bool, shape (R,)
         The recorded J differs from J of the recorded lambdas on ``problem`` as it is now.
@@ -117,7 +118,7 @@ def final_points(records: list[dict], problem: Problem, N: int = 2) -> list[Fina
     list of FinalPoints
         One per optimizer, sorted by name; runs sorted by seed.
     """
-    J_fd = J_scale(problem)
+    unit = J_scale(problem)
     runs: dict[str, list[dict]] = {}
     for record in records:
         if int(record["N"]) == N and _same_problem(record["problem"], problem):
@@ -127,7 +128,7 @@ def final_points(records: list[dict], problem: Problem, N: int = 2) -> list[Fina
         group = sorted(runs[optimizer], key=lambda r: int(r["seed"]))
         lambdas = np.array([_vector(r.get("lambdas"), N, np.nan) for r in group])
         J = np.array([_vector(r.get("J"), problem.n, np.inf) for r in group])
-        f = normalised(J, J_fd)
+        f = normalised(J, unit)
         stale = _stale(problem, lambdas, J)
         out.append(FinalPoints(
             optimizer=optimizer, seeds=np.array([int(r["seed"]) for r in group]),

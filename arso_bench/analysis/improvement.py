@@ -41,7 +41,7 @@ def dominance_margin(f, F) -> float:
     return float(np.max(np.min(np.asarray(f) - np.asarray(F), axis=1)))
 
 
-def uniform_improvement(problem: Problem, log_J, lambdas, J_fd) -> tuple[float, np.ndarray]:
+def uniform_improvement(problem: Problem, log_J, lambdas, J_scale) -> tuple[float, np.ndarray]:
     """The largest improvement of every J_i at once found from ``lambdas``.
 
     Parameters
@@ -50,7 +50,7 @@ def uniform_improvement(problem: Problem, log_J, lambdas, J_fd) -> tuple[float, 
     log_J : casadi.Function
         From :func:`arso_bench.analysis.normalised_objectives.log_J_function`.
     lambdas : array_like, shape (N,)
-    J_fd : ndarray, shape (n,)
+    J_scale : ndarray, shape (n,)
 
     Returns
     -------
@@ -74,5 +74,5 @@ def uniform_improvement(problem: Problem, log_J, lambdas, J_fd) -> tuple[float, 
                    method="SLSQP", options={"ftol": 1e-14, "maxiter": 500},
                    constraints=[{"type": "ineq", "fun": slack, "jac": slack_jacobian}])
     found = res.x[:-1]
-    f = normalised(performance_index(problem, np.vstack([a, found])), J_fd)
+    f = normalised(performance_index(problem, np.vstack([a, found])), J_scale)
     return float(np.min(f[0] - f[1])), found

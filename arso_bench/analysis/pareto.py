@@ -11,7 +11,7 @@ reference for what any search could reach; the construction is ours:
    (1, 0), Adams-Bashforth 2 (3/2, -1/2), the minimisers and the survey's non-dominated
    points, widened by a quarter of its extent on every side.
 3. Scalarisation: for weights w on a simplex lattice, L-BFGS-B minimises
-   sum_i w_i log10(J_i / J_fd_i) from the best evaluated point for that w. A weighted sum
+   sum_i w_i log10(J_i / J_scale_i) from the best evaluated point for that w. A weighted sum
    reaches only the convex part of the front; the grid supplies the rest.
    The equal weights, the shared score's, are always among them.
 4. Classical operators: forward difference and Adams-Bashforth 2 themselves, and from
@@ -22,7 +22,7 @@ reference for what any search could reach; the construction is ours:
    non-dominated filter; what survives is the set. It is an inner approximation: the true
    front dominates it, and its hypervolume is a lower bound.
 
-The objectives are f_i = log10(J_i / J_fd_i) (:mod:`.objectives`).
+The objectives are f_i = log10(J_i / J_scale_i) (:mod:`.objectives`).
 
 References
 ----------
@@ -63,8 +63,8 @@ class ParetoSet:
     ----------
     lambdas : ndarray, shape (K, 2)
     J : ndarray, shape (K, n)
-    J_fd : ndarray, shape (n,)
-        J of forward difference, the unit of f.
+    J_scale : ndarray, shape (n,)
+        Each state's signal, the unit of f (:func:`arso_bench.scoring.J_scale`).
     source : ndarray of str, shape (K,)
         The stage that found each point: "survey", "minimiser", "grid", "scalarised",
         "classical" (forward difference, Adams-Bashforth 2) or "improvement" (the most
@@ -82,7 +82,7 @@ class ParetoSet:
 
     lambdas: np.ndarray
     J: np.ndarray
-    J_fd: np.ndarray
+    J_scale: np.ndarray
     source: np.ndarray
     minimisers: np.ndarray
     box: np.ndarray
@@ -92,8 +92,8 @@ class ParetoSet:
 
     @property
     def f(self) -> np.ndarray:
-        """log10(J / J_fd), shape (K, n)."""
-        return normalised(self.J, self.J_fd)
+        """log10(J / J_scale), shape (K, n)."""
+        return normalised(self.J, self.J_scale)
 
     @property
     def on_box_edge(self) -> int:
@@ -139,9 +139,9 @@ def pareto_set(problem: Problem, *, grid: int = 300, survey: int = 201,
     ParetoSet
     """
     start = time.perf_counter()
-    J_fd = J_scale(problem)
-    log_J = log_J_function(problem, J_fd)
-    pool = _Pool(problem, J_fd)
+    unit = J_scale(problem)
+    log_J = log_J_function(problem, unit)
+    pool = _Pool(problem, unit)
 
     pool.add(_lattice(SURVEY_BOX, survey), "survey")
     minimisers = [_polish(log_J, np.eye(problem.n)[i], pool.best(np.eye(problem.n)[i]),
@@ -159,12 +159,12 @@ def pareto_set(problem: Problem, *, grid: int = 300, survey: int = 201,
     pool.add(np.array([_polish(log_J, w, pool.best(w), box) for w in W]), "scalarised")
 
     pool.add(np.vstack([FORWARD_DIFFERENCE, ADAMS_BASHFORTH_2]), "classical")
-    pool.add(uniform_improvement(problem, log_J, ADAMS_BASHFORTH_2, J_fd)[1][None, :],
+    pool.add(uniform_improvement(problem, log_J, ADAMS_BASHFORTH_2, unit)[1][None, :],
              "improvement")
 
     keep = pool.front()
     return ParetoSet(
-        lambdas=pool.lambdas[keep], J=pool.J[keep], J_fd=J_fd, source=pool.source[keep],
+        lambdas=pool.lambdas[keep], J=pool.J[keep], J_scale=unit, source=pool.source[keep],
         minimisers=pool.lambdas[keep][np.argmin(pool.f[keep], axis=0)], box=box, grid=grid,
         evaluations=len(pool.lambdas), seconds=time.perf_counter() - start)
 
@@ -172,8 +172,8 @@ def pareto_set(problem: Problem, *, grid: int = 300, survey: int = 201,
 class _Pool:
     """Every candidate evaluated so far, with its J on the compiled path and its stage."""
 
-    def __init__(self, problem, J_fd):
-        self.problem, self.J_fd = problem, J_fd
+    def __init__(self, problem, J_scale):
+        self.problem, self.J_scale = problem, J_scale
         self.lambdas = np.empty((0, 2))
         self.J = np.empty((0, problem.n))
         self.f = np.empty((0, problem.n))
@@ -183,7 +183,7 @@ class _Pool:
         J = performance_index(self.problem, lambdas)
         self.lambdas = np.vstack([self.lambdas, lambdas])
         self.J = np.vstack([self.J, J])
-        self.f = np.vstack([self.f, normalised(J, self.J_fd)])
+        self.f = np.vstack([self.f, normalised(J, self.J_scale)])
         self.source = np.concatenate([self.source, np.full(len(lambdas), source, dtype=object)])
 
     def front(self):

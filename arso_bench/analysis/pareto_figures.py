@@ -2,7 +2,7 @@
 
 Each function draws one figure, into the caller's ``fig`` or ``ax`` or a new Figure
 (:mod:`.canvas`), returns it and, given a path, writes it there (PNG).
-Objectives are f_i = log10(J_i / J_fd_i) in decades; points are coloured by the shared score
+Objectives are f_i = log10(J_i / s_i) in decades of each state's signal s_i; points are coloured by the shared score
 mean_i f_i.
 The optimizers' final points, when given, are drawn over the set, one marker and colour per
 optimizer; stale runs (recorded with another version of the problem) are left out.
@@ -20,7 +20,7 @@ from .pareto import ADAMS_BASHFORTH_2, FORWARD_DIFFERENCE, ParetoSet
 
 # Forward difference and Adams-Bashforth 2 own the triangle and the star.
 MARKERS = "osDvPX<>phdH8"
-SCORE_LABEL = r"score: mean over i of $\log_{10}(J_i/J_{i,\mathrm{fd}})$ [decades]"
+SCORE_LABEL = r"score: mean over i of $\log_{10}(J_i/s_i)$ [decades of signal]"
 LAMBDA_LABELS = (r"$\lambda_0$, weight of $\dot x(k)$ [-]",
                  r"$\lambda_1$, weight of $\dot x(k-1)$ [-]")
 
@@ -86,13 +86,14 @@ def pairs_figure(pset: ParetoSet, problem: Problem, runs: list[FinalPoints] = ()
     fig = canvas.figure(fig, figsize=(max(5.2 * len(pairs), 8.0), 5), layout="constrained")
     axes = fig.subplots(1, len(pairs), squeeze=False)
     score = f.mean(axis=1)
-    ab2 = normalised(performance_index(problem, ADAMS_BASHFORTH_2), pset.J_fd)
+    ab2 = normalised(performance_index(problem, ADAMS_BASHFORTH_2), pset.J_scale)
+    fd = normalised(performance_index(problem, FORWARD_DIFFERENCE), pset.J_scale)
     for ax, (i, j) in zip(axes[0], pairs):
         sc = ax.scatter(f[:, i], f[:, j], c=score, cmap="viridis", s=10, lw=0,
                         label="Pareto set")
         ax.axhline(0, color="0.5", lw=1, ls="--")
         ax.axvline(0, color="0.5", lw=1, ls="--")
-        ax.plot(0, 0, "k^", ms=9, label="forward difference")
+        ax.plot(fd[i], fd[j], "k^", ms=9, label="forward difference")
         ax.plot(ab2[i], ab2[j], "k*", ms=13, mfc="w", label="Adams-Bashforth 2")
         _draw_runs(ax, [r.f[~r.stale][:, [i, j]] for r in runs])
         ax.set_xlabel(_objective_label(problem, i))
@@ -102,7 +103,7 @@ def pairs_figure(pset: ParetoSet, problem: Problem, runs: list[FinalPoints] = ()
     _runs_legend(fig, runs)
     fig.colorbar(sc, ax=axes, label=SCORE_LABEL, shrink=0.8)
     fig.suptitle(f"{problem.name} ({problem.variant}), N = 2: pairs of objectives\n"
-                 "0 = forward difference, negative = better")
+                 "0 = an error as large as the signal, negative = better")
     return canvas.finish(fig, path)
 
 
@@ -127,16 +128,18 @@ def parallel_figure(pset: ParetoSet, problem: Problem, runs: list[FinalPoints] =
     x = np.arange(n)
     for row, s in sorted(zip(f, score), key=lambda t: -t[1]):
         ax.plot(x, row, color=cmap(norm(s)), lw=0.6, alpha=0.5)
-    ab2 = normalised(performance_index(problem, ADAMS_BASHFORTH_2), pset.J_fd)
+    ab2 = normalised(performance_index(problem, ADAMS_BASHFORTH_2), pset.J_scale)
     ax.plot(x, ab2, "k-*", ms=10, mfc="w", lw=1.5, label="Adams-Bashforth 2")
+    fd = normalised(performance_index(problem, FORWARD_DIFFERENCE), pset.J_scale)
+    ax.plot(x, fd, "k-^", ms=8, lw=1, label="forward difference")
     ax.plot(x, f.min(axis=0), "r_", ms=18, mew=2, label="per-state minimum on the set")
     for k, r in enumerate(runs):
         f_run = r.f[~r.stale]
         for row in f_run[np.isfinite(f_run).all(axis=1)]:
             ax.plot(x, row, lw=0.8, ms=5, **_style(k))
-    ax.axhline(0, color="0.5", lw=1, ls="--", label="forward difference")
+    ax.axhline(0, color="0.5", lw=1, ls="--", label="error = signal")
     ax.set_xticks(x, [f"J{i + 1}\n{s.name} [{s.unit}]" for i, s in enumerate(problem.states)])
-    ax.set_ylabel(r"$\log_{10}(J_i/J_{i,\mathrm{fd}})$ [decades]")
+    ax.set_ylabel(r"$\log_{10}(J_i/s_i)$ [decades of signal]")
     ax.grid(alpha=0.3)
     ax.legend(loc="best", fontsize=8)
     _runs_legend(fig, runs)
@@ -218,4 +221,4 @@ def _runs_legend(fig, runs):
 
 def _objective_label(problem: Problem, i: int) -> str:
     s = problem.states[i]
-    return rf"$\log_{{10}}(J_{{{i + 1}}}/J_{{{i + 1},\mathrm{{fd}}}})$, {s.name} [decades]"
+    return rf"$\log_{{10}}(J_{{{i + 1}}}/s_{{{i + 1}}})$, {s.name} [decades]"

@@ -7,9 +7,9 @@ own operating point and a factor of two either side.
 
 Cost is what a real-time simulator pays: derivative evaluations per second of simulated
 time, evals_per_step / T (1/T for a lambda-operator, 2/T for Milne-Reynolds, 4/T for RK4).
-Error is the shared score, mean_i log10(J_i / J_fd_i) (:mod:`arso_bench.scoring`), with ONE
-scale for every T: J_fd is forward difference at the problem's own period, so that points at
-different T are comparable. Each J_i is kept as well.
+Error is the shared score, mean_i log10(J_i / s_i) (:mod:`arso_bench.scoring`), with ONE
+scale for every T: s_i is each state's signal sampled at the problem's own period, so that
+points at different T are comparable. Each J_i is kept as well.
 
 Ours:
 
@@ -72,7 +72,7 @@ class Point:
     T : float
     evals_per_second : float
     score : float
-        mean_i log10(J_i / J_fd_i) on the common scale; +inf for an aborted run.
+        mean_i log10(J_i / s_i) on the common scale; +inf for an aborted run.
     J : tuple of float, length n
     lambdas : tuple of float or None
         For lambda-operators.

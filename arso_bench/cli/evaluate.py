@@ -1,4 +1,9 @@
-"""``evaluate``: the J vector of named operators or given lambdas, beside published values."""
+"""``evaluate``: the J vector of named operators or given lambdas, beside published values.
+
+Each operator's score is taken against the signal of the problem at its own period, whatever
+``--T`` (ours, as the work-precision table: one scale, so that scores at different T
+compare); a state whose error exceeds its signal is named as not integrated.
+"""
 from __future__ import annotations
 
 import json
@@ -8,6 +13,7 @@ import numpy as np
 from ..engine.evaluate import operator_J
 from ..engine.validate import check_compiled
 from ..registry import get_problem
+from ..scoring import MEANING, J_scale, not_integrating, score, still_states
 from ..operators import Operator, get_operator
 from . import parse
 from .operator_arg import is_card, read_card
@@ -46,6 +52,7 @@ def run(args) -> int:
         problem.with_T(T)  # a T that does not divide the horizon fails here, as bad input
     check_compiled(problem)
     results, explained = [], []
+    signal = J_scale(problem)
     for op in operators:
         J = operator_J(problem, op, T)
         period = T or op.T or problem.T
@@ -56,27 +63,41 @@ def run(args) -> int:
             "operator": op.name, "lambdas": list(op.lambdas) if op.lambdas else None, "T": period,
             "J": {s: json_number(v) for s, v in zip(problem.state_names, J)},
             "aborted": bool(not np.isfinite(J).all()),
+            "score": json_number(score(J, signal)),
+            "not_integrating": [problem.state_names[i] for i in not_integrating(J, signal)],
             "derivative_evals_per_second": op.evals_per_step / period,
             "abort": None if why is None else _abort_json(why)})
     if args.json:
         print(json.dumps({"problem": problem.name, "variant": problem.variant,
-                          "results": results, "published": [
+                          "signal": {s: float(v) for s, v in zip(problem.state_names, signal)},
+                          "score": MEANING, "results": results, "published": [
                               {"label": p.label, "source": p.source, "T": p.T,
                                "lambdas": p.lambdas, "operator": p.operator,
                                "J": dict(zip(problem.state_names, p.J))}
                               for p in problem.published]}))
         return 0
-    header = ["state"] + [f"{r['operator']} T={r['T']:g}" for r in results] + \
+    header = ["state", "signal"] + [f"{r['operator']} T={r['T']:g}" for r in results] + \
              [f"paper {p.label}" + (f" T={p.T:g}" if p.T else "") for p in problem.published]
     rows = []
     for i, s in enumerate(problem.states):
-        rows.append([f"J{i + 1} {s.name} [{s.unit}]"] +
+        rows.append([f"J{i + 1} {s.name} [{s.unit}]", fmt(signal[i])] +
                     [fmt(r["J"][s.name]) if not r["aborted"] else "aborted" for r in results] +
                     [fmt(p.J[i] if i < len(p.J) else None) for p in problem.published])
-    rows.append(["derivative evals / s"] + [fmt(r["derivative_evals_per_second"]) for r in results]
+    rows.append(["score [decades]", ""] + [fmt(r["score"], 4) for r in results]
+                + [fmt(score(np.array(p.J), signal), 4) if len(p.J) == problem.n else ""
+                   for p in problem.published])
+    rows.append(["derivative evals / s", ""]
+                + [fmt(r["derivative_evals_per_second"]) for r in results]
                 + [""] * len(problem.published))
     print(f"{problem.name} ({problem.variant}), horizon {problem.horizon:g} s")
     print(render(header, rows))
+    print(f"score: {MEANING}")
+    for r in results:
+        if r["not_integrating"] and not r["aborted"]:
+            print(f"{r['operator']} does not integrate {', '.join(r['not_integrating'])}: "
+                  "its error there exceeds the signal")
+    for name in still_states(problem):
+        print(f"{name} never leaves x(0) in the reference: no signal, scored in its own units")
     for p in problem.published:
         print(f"  paper {p.label}: {p.source}")
     for name, why in explained:

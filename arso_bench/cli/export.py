@@ -80,7 +80,7 @@ def _print(card: dict, label: str, out: str) -> None:
     J = ", ".join(f"{s} {v:.4g}" if v is not None else f"{s} aborted"
                   for s, v in card["J"].items())
     score = card["score"]
-    print(f"J: {J}; score {score:.4g} decades vs forward difference" if score is not None
+    print(f"J: {J}; score {score:.4g} decades of signal" if score is not None
           else f"J: {J}")
     st = card["stability"]
     if st["verdict"] is not None:

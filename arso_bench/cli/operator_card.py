@@ -8,6 +8,7 @@ import sys
 from ..engine.validate import check_compiled
 from ..family import order_met
 from ..registry import get_problem
+from ..scoring import MEANING
 from .operator_arg import add_operator_arguments, operator_in_family
 from .table import fmt, render
 
@@ -50,8 +51,7 @@ def text(card: dict, label: str) -> str:
     rows = [[c["operator"], c["evals_per_step"], fmt(c["score"], 4)]
             + [fmt(c["J"][s], 4) for s in states] for c in card["comparison"]]
     lines += [render(["operator", "evals/step", "score"] + [f"J {s}" for s in states], rows),
-              "(score: mean over states of log10(J_i / J_i(forward difference)); "
-              "'inf': the run left its bounds)", ""]
+              f"(score: {MEANING}; 'inf': the run left its bounds)", ""]
     lines += [_largest_T(card["largest_stable_T"], card["T"]), _margin(card["stability"]),
               _cost(card["c_cost"])]
     m = card["modes"]

@@ -104,17 +104,13 @@ def run(args) -> int:
                   for i, s in enumerate(problem.states)]))
     cost = (f"{result.evaluations} evaluations, {result.gradient_evaluations} gradient "
             f"evaluations, {result.wall_seconds:.2f} s")
-    fd_aborts = not np.isfinite(performance_index(problem, np.array([1.0]))).all()
     beside = (f" (start {start.name} " + (fmt(start.score, 4) if math.isfinite(start.score)
                                           else "aborts")
               + (f", {ab.upper()} {fmt(ab_score, 4)}" if math.isfinite(ab_score) else "") + ")")
     if math.isinf(result.score):
         print(f"{cost}; every trial aborted, none has a score")
-    elif fd_aborts:
-        print(f"score {fmt(result.score, 4)}{beside} = mean log10 J (forward difference, the "
-              f"score's unit, aborts on this problem); {cost}")
     else:
-        print(f"score {fmt(result.score, 4)} decades vs forward difference{beside}; {cost}")
+        print(f"score {fmt(result.score, 4)} decades of signal{beside}; {cost}")
     if math.isinf(result.score):
         _explain_start(problem, start.lambdas)
     return 0

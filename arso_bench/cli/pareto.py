@@ -83,15 +83,15 @@ def _document(problem, pset, runs) -> dict:
     f = pset.f
     hv_ref = hypervolume(f)
     ab2_J = performance_index(problem, ADAMS_BASHFORTH_2)
-    ab2_f = normalised(ab2_J, pset.J_fd)
+    ab2_f = normalised(ab2_J, pset.J_scale)
     improvement, improved = uniform_improvement(
-        problem, log_J_function(problem, pset.J_fd), ADAMS_BASHFORTH_2, pset.J_fd)
+        problem, log_J_function(problem, pset.J_scale), ADAMS_BASHFORTH_2, pset.J_scale)
     hv_ab2 = hypervolume(ab2_f)
     share = lambda hv: hv / hv_ref if hv_ref > 0 and np.isfinite(hv) else None
     return {
         "problem": problem.name, "variant": problem.variant, "N": 2,
         "states": [{"name": s.name, "unit": s.unit} for s in problem.states],
-        "J_fd": [float(v) for v in pset.J_fd],
+        "J_scale": [float(v) for v in pset.J_scale],
         "set": {
             "count": len(f), "grid": pset.grid, "box": pset.box.tolist(),
             "on_box_edge": pset.on_box_edge, "evaluations": pset.evaluations,
@@ -110,7 +110,7 @@ def _document(problem, pset, runs) -> dict:
             "uniform_improvement": improvement, "improved_lambdas": improved.tolist(),
             "hypervolume": hv_ab2, "share": share(hv_ab2)},
         "hypervolume": {
-            "space": "f_i = log10(J_i / J_fd_i), reference point f = 0",
+            "space": "f_i = log10(J_i / s_i), s_i each state's signal; reference point f = 0",
             "reference_set": hv_ref,
             "optimizers": [{
                 "optimizer": r.optimizer, "runs": len(r.seeds), "stale": int(r.stale.sum()),
@@ -136,7 +136,7 @@ def _print(problem, doc):
           + ", ".join(f"{k} {v}" for k, v in sorted(sources.items()))
           + ("" if s["on_box_edge"] == 0 else
              f"; {s['on_box_edge']} points on the box edge: the set may extend beyond it"))
-    print("\nleast J_i over the set (f = log10(J_i / J_i of forward difference))")
+    print("\nleast J_i over the set (f = log10(J_i / s_i), s_i the state's signal)")
     print(render(["state", "lambda_0", "lambda_1", "J_i", "f [decades]"], [
         [f"J{i + 1} {m['state']} [{m['unit']}]", f"{m['lambdas'][0]:.5f}",
          f"{m['lambdas'][1]:.5f}", fmt(m["J"]), f"{m['f']:.3f}"]

@@ -100,7 +100,7 @@ def run(args) -> int:
             kept = table.get(key)
             if kept is not None:
                 try:
-                    check(kept, ref.J_fd)
+                    check(kept, ref.J_scale)
                 except StaleReference as stale:
                     print(f"arso-bench: warning: {stale}; replaced", file=sys.stderr)
                     kept = None

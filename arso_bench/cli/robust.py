@@ -23,7 +23,7 @@ import numpy as np
 from ..analysis.classical_start import scorer
 from ..analysis.ensemble import EnsembleObjective, robust_tune
 from ..engine.simulation import performance_index
-from ..scoring import J_scale, score
+from ..scoring import MEANING, J_scale, score
 from ..registry import get_problem
 from ..api import optimize
 from . import parse
@@ -90,5 +90,5 @@ def run(args, N: int, seed: int, budget: int, given) -> int:
                   "max_i J_i robust / J_i single"],
                  [[r["input"], r["role"], fmt(r["score_robust"], 4), fmt(r["score_single"], 4),
                    fmt(r["worst_ratio"], 3)] for r in rows]))
-    print("score: mean over states of log10(J_i / J_i(forward difference)) on that input")
+    print(f"score: {MEANING}, on that input")
     return 0

@@ -60,7 +60,7 @@ def run(args) -> int:
     from ..analysis.work_precision_plot import plot_work_precision, plot_work_precision_states
 
     title = (f"{problem.name} ({problem.variant}): work-precision\n"
-             f"error scale: forward difference at T = {problem.T:g} s; tuned by {method} "
+             f"error scale: each state's signal at T = {problem.T:g} s; tuned by {method} "
              f"in family {family}, budget {budget} per (N, T)")
     try:
         write_csv(points, files[0], problem.state_names)

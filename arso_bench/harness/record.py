@@ -148,7 +148,7 @@ def settings(method) -> dict:
 
 def judged(name: str, lambdas) -> float:
     """The score of ``lambdas`` on instance ``name`` (a held-out input), against that
-    instance's own forward difference; +inf where the run aborts there."""
+    instance's own signal; +inf where the run aborts there."""
     from ..engine.simulation import performance_index
     from ..scoring import J_scale, score
 

@@ -11,6 +11,7 @@ from collections import Counter
 
 from ..harness.store import Store
 from ..harness.sweep import store_facts
+from ..scoring import MEANING
 from . import card, dominance, easel, figures, held_out, protocol, statistics, tables
 from .cells import best_scores
 from .families import families_table
@@ -114,8 +115,7 @@ def _header(store: Store, records: list[dict]) -> str:
                      f"{s['runs_done']} runs in {s.get('elapsed_seconds', 0):.0f} s"
                      + ("" if s.get("complete") else " (did not complete)")
                      + (f"; `{' '.join(s['argv'])}`" if s.get("argv") else ""))
-    lines += ["", "Score: mean over states of log10(J_i / J_i(forward difference)), in decades; "
-              "lower is better, 0 is forward difference. 'within d': share of runs whose final "
+    lines += ["", f"Score: {MEANING}; lower is better. 'within d': share of runs whose final "
               "score is within d decades of the target base for that problem and N (its "
               "reference, see Protocol). 'evals to d': median evaluations until "
               "the best so far got there, counting runs that never did as infinite (so '-' "

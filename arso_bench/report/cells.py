@@ -74,8 +74,8 @@ def best_scores(records: list[dict]) -> dict[tuple, float]:
 
 def bases(records: list[dict]) -> dict[tuple, tuple[float, str]]:
     """(base, where it comes from) per (problem, instance, N): ``reference`` or ``store``
-    (no reference, or a stale one: made on a problem whose J of forward difference is no
-    longer the one these runs were scored against)."""
+    (no reference, or a stale one: made under another score unit than these runs were
+    scored against)."""
     from ..references import reference
 
     runs: dict = defaultdict(list)
@@ -92,13 +92,13 @@ def bases(records: list[dict]) -> dict[tuple, tuple[float, str]]:
 
 
 def current(ref, record: dict) -> bool:
-    """True unless ``record`` was scored on another forward-difference J than ``ref`` was
-    made on (its score, recomputed from its J against the reference's, disagrees)."""
+    """True unless ``record`` was scored against another unit than ``ref`` was made under
+    (its score, recomputed from its J against the reference's unit, disagrees)."""
     J, s = record.get("J"), record.get("score")
     if J is None or s is None:
         return True
-    recomputed = float(np.mean(np.log10(np.asarray(J, float) / np.asarray(ref.J_fd, float))))
-    return len(J) == len(ref.J_fd) and abs(recomputed - s) <= 1e-9 * max(1.0, abs(s))
+    recomputed = float(np.mean(np.log10(np.asarray(J, float) / np.asarray(ref.J_scale, float))))
+    return len(J) == len(ref.J_scale) and abs(recomputed - s) <= 1e-9 * max(1.0, abs(s))
 
 
 # A run beats its reference when it scores lower by more than this, in decades (ours: the

@@ -5,9 +5,9 @@ vector J, not the score. Per cell with a reference (:mod:`arso_bench.references`
 final J is judged against the reference's J: it dominates it (every J_i <= and one <), is
 dominated by it, equals it, or is incomparable. And each method's final points of the cell
 have a hypervolume: the volume of the region they dominate in the space of per-state errors
-in decades, y_i = log10(J_i / J_i(forward difference)), bounded by forward difference (y =
-0, the score's zero; ours: the start the paper tunes from). Larger is better; a method
-whose points dominate more of the errors forward difference leaves also covers more.
+in decades of each state's signal, y_i = log10(J_i / s_i) (:func:`arso_bench.scoring.J_scale`),
+bounded by y = 0, every error as large as its signal (the score's zero; ours). Larger is
+better; a point that does not integrate some state (y_i > 0) covers nothing.
 
 The hypervolume is exact (:func:`arso_bench.analysis.hypervolume.hypervolume`).
 """
@@ -52,17 +52,18 @@ def section(records: list[dict]) -> str:
              "Each run's final J against the reference point's J of its problem and N "
              "(dominates: every state's error <= and one <; the paper's ARSO accepts only such "
              "moves); hypervolume: of the method's final points in per-state decades "
-             "log10(J_i / J_i(FD)), bounded by forward difference (0), larger is better."]
+             "log10(J_i / s_i), s_i the state's signal, bounded by 0 (error = signal), "
+             "larger is better."]
     for key, by in sorted(cells.items(), key=lambda kv: str(kv[0])):
         ref = reference(key[0], key[2])
-        fd = np.asarray(ref.J_fd, float)
+        unit = np.asarray(ref.J_scale, float)
         rows = []
         for o, runs in sorted(by.items()):
             count = Counter(verdict(r["J"], ref.J) for r in runs)
-            y = np.log10(np.array([r["J"] for r in runs], float) / fd)
-            hv = hypervolume(y, np.zeros(len(fd)))
+            y = np.log10(np.array([r["J"] for r in runs], float) / unit)
+            hv = hypervolume(y, np.zeros(len(unit)))
             rows.append([o, len(runs)] + [count[v] for v in VERDICTS] + [f"{hv:.4g}"])
-        ref_hv = hypervolume(np.log10(np.asarray(ref.J, float) / fd)[None], np.zeros(len(fd)))
+        ref_hv = hypervolume(np.log10(np.asarray(ref.J, float) / unit)[None], np.zeros(len(unit)))
         parts += [f"### {name(key)} (the reference alone: hypervolume {ref_hv:.4g})",
                   markdown(["optimizer", "runs"] + list(VERDICTS) + ["hypervolume"], rows)]
     return "\n\n".join(parts)

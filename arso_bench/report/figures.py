@@ -31,10 +31,11 @@ from ..analysis import canvas
 from .runtimes import ECDF_DISTANCES, best_known, curve, label, runtime, score_of
 from .tables import best_arso
 
-SCORE = "score [decades vs forward difference]"
+SCORE = "score [decades of signal]"
 EVALS = "evaluations (the objective's count)"
 MARKERS = "osD^v<>Ph*Xp"
-# Top of the score axis of the convergence plot, decades (0 is forward difference).
+# Top of the score axis of the convergence plot, decades (0 is an error as large as the
+# signal).
 CLIP = 0.3
 
 
@@ -108,8 +109,8 @@ def convergence(records, traces, title: str, path=None, *, fig=None):
                     linewidth=s["linewidth"], label=name)
             ax.fill_between(grid, lo, hi, color=s["color"], alpha=0.12, linewidth=0)
         _log(ax, "x")
-        # Starts far worse than forward difference (a method starting at the box centre)
-        # would flatten the part worth seeing.
+        # Starts that do not integrate (a method starting at the box centre) would flatten
+        # the part worth seeing.
         if ax.get_ylim()[1] > CLIP:
             ax.set_ylim(top=CLIP)
         ax.set_title(f"N = {N}")
