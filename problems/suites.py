@@ -3,7 +3,8 @@
 - ``paper``: aircraft6 at N = 1 to 4 and aircraft12 at N = 1 and 2, the cells of the paper's
   Tables 1a and 2a, 30,000 evaluations per run (the paper's 30,000 perturbations), 15 seeds.
 - ``standard``: every built-in system but the worked example (oscillator), each under its
-  named "input1" and two seeded random inputs, N = 1 to 8, budget 100 N, 15 seeds.
+  named "input1" and two seeded random inputs, and under "input1" at half and twice its own
+  T (the T sweep), N = 1 to 8, budget 100 N, 15 seeds.
 - ``standard-quick``: the same systems under "input1" only, N = 1, 2, 4 and 8, budget 100 N,
   15 seeds: a check that the whole suite runs, in minutes.
 - ``hard``: the six hard cases (stiff, a hard stop, a flexible mode at zeta 0.01, 32 states,
@@ -31,6 +32,9 @@ from arso_bench.suites import Suite
 SYSTEMS = ("aircraft6", "aircraft12", "vanderpol", "vanderpol-stiff", "cartpole",
            "twolink-arm", "smib", "cstr", "dc-motor")
 INSTANCES = ("input1", "random-1", "random-2")
+# The T sweep of ``standard``, factors of each system's own T, on input1 (ours: a frame rate
+# halved or doubled, as a simulator's would be).
+PERIOD_FACTORS = (0.5, 2.0)
 HARD = ("dc-motor-stiff", "hard-stop", "two-mass", "spring-chain", "lorenz", "speed-loop")
 
 
@@ -42,9 +46,13 @@ def paper() -> Suite:
 
 def standard() -> Suite:
     cells = tuple((f"{name}:{inst}", range(1, 9)) for name in SYSTEMS for inst in INSTANCES)
-    return Suite("standard", cells, per_N=100, seeds=15, family="consistent", held_out=True,
-                 summary=f"{len(SYSTEMS)} systems x {len(INSTANCES)} inputs, N = 1-8, "
-                         "budget 100 N, 15 seeds, consistent family, judged on held-out inputs")
+    sweep = tuple((f"{name}:input1@{factor * describe_problem(name).T:g}", range(1, 9))
+                  for name in SYSTEMS for factor in PERIOD_FACTORS)
+    return Suite("standard", cells + sweep, per_N=100, seeds=15, family="consistent",
+                 held_out=True,
+                 summary=f"{len(SYSTEMS)} systems x {len(INSTANCES)} inputs, and input1 at T/2 "
+                         "and 2T, N = 1-8, budget 100 N, 15 seeds, consistent family, judged "
+                         "on held-out inputs")
 
 
 def standard_quick() -> Suite:

@@ -4,7 +4,7 @@ For aircraft6, vanderpol and dc-motor, Nelder-Mead (N = 2, seed 0, budget 3,000)
 operator on input1 alone and one per aggregate worst, rms and stack on the training inputs
 input1, input2 and scaled-1; the script prints each of those operators' score under each
 aggregate (``EnsembleObjective(...).score``, the aggregate of J over the inputs scored
-against the same aggregate of forward difference's J), lambdas at full precision.
+against the same aggregate of each input's signal), lambdas at full precision.
 ``--quick`` takes aircraft6 alone.
 """
 import numpy as np
@@ -23,7 +23,7 @@ HEADING = """\
 
 The score each robust run minimises, on the training inputs input1, input2, scaled-1
 (`EnsembleObjective(...).score`, the aggregate of J over the inputs scored against the same
-aggregate of forward difference's J), for the operator tuned on input1 alone and for the
+aggregate of each input's signal), for the operator tuned on input1 alone and for the
 worst, rms and stack operators of `aircraft6.txt`, `vanderpol.txt` and `dc-motor.txt`
 (Nelder-Mead run to xatol = 1e-10 and fatol = 1e-12, N = 2, seed 0, budget 3,000), lambdas at
 full precision. Written by

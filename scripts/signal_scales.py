@@ -6,9 +6,8 @@ its reference's excursion from its initial value, sqrt(mean_k (x*_i(k) - x*_i(0)
 samples J counts, and writes to ``results/signal_scales.txt`` the states that do not move
 (none), the largest error-to-signal ratio J_i / signal_i of forward difference and of
 Adams-Bashforth 2, and the mean over states of log10(J_i / signal_i) of each: the score on
-that scale, where 0 is an error as large as the signal ("-" where the operator aborts). The
-score of today (:mod:`arso_bench.scoring`) measures J against forward difference's J, which
-is no unit where forward difference aborts. Ours: the excursion from x(0) as the signal.
+that scale, where 0 is an error as large as the signal ("-" where the operator aborts): the
+score itself (:mod:`arso_bench.scoring`), whose unit this signal is.
 """
 from __future__ import annotations
 
@@ -16,16 +15,15 @@ import numpy as np
 
 from outfile import RESULTS, command_line, tee
 
-from arso_bench import get_problem, performance_index
-from arso_bench.engine.simulation import reference
+from arso_bench import J_scale, get_problem, performance_index
+from arso_bench.scoring import still_states
 from arso_bench.problems.suites import HARD, SYSTEMS
 
 
 def row(name: str, width: int) -> str:
     problem = get_problem(name)
-    ref = reference(problem)
-    signal = np.sqrt(np.mean((ref[1:] - ref[0]) ** 2, axis=0))
-    still = int(np.sum(signal == 0))
+    signal = J_scale(problem)
+    still = len(still_states(problem))
     cells = []
     for lam in ([1.0], [1.5, -0.5]):
         ratio = performance_index(problem, np.array(lam)) / signal

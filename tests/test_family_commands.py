@@ -52,6 +52,21 @@ def test_screen_effect_searches_the_family():
         assert lam[2] != 0.0  # searched away from the start
 
 
+def test_screen_effect_targets_are_gains_on_the_start():
+    start, gains = (1.0, 0.0), (0.5, 1.0, 9.0)
+    rows = screen_effect(get_problem("oscillator"), "nelder-mead", 2, start=start, budget=300,
+                         seeds=[0], gains=gains)
+    r = optimize("oscillator", "nelder-mead", 2, seed=0, budget=300, start=start,
+                 options={"screen_unstable": False})
+    first = r.trace[0].score
+    expected = tuple(next((p.evaluations for p in r.trace if p.score <= first - g), None)
+                     for g in gains)
+    assert rows[0].to_target == expected and expected[0] is not None and expected[2] is None
+    aborting = screen_effect(get_problem("oscillator"), "nelder-mead", 1, start=(-3.0,),
+                             budget=30, seeds=[0], gains=(0.0,))
+    assert all(row.to_target == (None,) for row in aborting)
+
+
 def test_stability_reports_the_family_and_the_order(capsys):
     assert main(["stability", "--problem", "oscillator", "--lambdas", "1,0", "--family",
                  "consistent", "--screen-effect", "--optimizer", "nelder-mead", "--budget",

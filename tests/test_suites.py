@@ -8,7 +8,7 @@ from arso_bench import get_problem
 from arso_bench.harness.plan import plan_suite, RunSpec, seeds
 from arso_bench.harness.record import execute
 from arso_bench.inputs import RandomInput, smooth_random
-from arso_bench.registry import get_suite, list_suites, split_instance
+from arso_bench.registry import describe_problem, get_suite, list_suites, split_instance
 from arso_bench.plugins import PluginError
 from arso_bench.suites import Suite, SuiteError
 
@@ -68,6 +68,13 @@ def test_builtin_suites():
     assert standard.params == tuple(range(1, 9)) and standard.budget(8) == 800
     assert all(len([i for i in standard.instances if i.startswith(f"{s}:")]) >= 3
                for s in systems)
+    # The T sweep: input1 at half and twice each system's own T, every instance buildable.
+    for s in systems:
+        T = describe_problem(s).T
+        assert {split_instance(i)[2] for i in standard.instances if i.startswith(f"{s}:")} \
+            == {None, T / 2, 2 * T}
+    assert all(get_problem(i).T in (get_problem(split_instance(i)[0]).T * f for f in (0.5, 1, 2))
+               for i in standard.instances)
     quick = get_suite("standard-quick")
     assert {split_instance(i)[0] for i in quick.instances} == systems
 

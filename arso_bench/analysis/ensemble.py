@@ -9,7 +9,7 @@ input p and state i, and the optimizer sees
 - ``stack``: the n P components J_(p,i) themselves (input-major), so that the paper's
   vector rule accepts a trial only if no state on no input gets worse.
 
-The shared score uses the same aggregate of forward difference's J as its unit. Held-out
+The shared score uses the same aggregate of each input's signal as its unit. Held-out
 inputs are judged as ``generalize`` does.
 
 Inputs are any variant of the problem (:mod:`arso_bench.registry`): its own (``input2``), a

@@ -3,9 +3,10 @@
 Each seed runs the optimizer twice from the same start with the same budget, once with the
 universal option ``screen_unstable`` and once without. Per run: evaluations spent,
 candidates screened, the best score, and the evaluations at which the best so far first
-reached each target score (None if it never did). The targets are scores, decades better (<0)
-or worse than forward difference (:mod:`arso_bench.scoring`); the defaults 0, -0.5 and -1 are
-ours.
+reached each target (None if it never did). A target is a gain on the start: the start's
+score less 0.5, 1 or 1.5 decades by default (ours; the score of :mod:`arso_bench.scoring`
+is in decades of each state's signal, so a gain is a factor of 10^gain in the geometric
+mean error). A start that aborts has no score to gain on, and no target is reached.
 """
 from __future__ import annotations
 
@@ -20,7 +21,7 @@ from ..api import optimize
 from ..problem import Problem
 from ..linear.screen import stability_screen
 
-TARGETS = (0.0, -0.5, -1.0)
+GAINS = (0.5, 1.0, 1.5)
 
 
 @dataclass(frozen=True)
@@ -38,7 +39,7 @@ class EffectRow:
 
 
 def screen_effect(problem: Problem, optimizer: str, N: int, *, start=None, budget: int = 2000,
-                  seeds=range(5), targets=TARGETS, options: dict | None = None,
+                  seeds=range(5), gains=GAINS, options: dict | None = None,
                   family: str = "free") -> list[EffectRow]:
     """Run ``optimizer`` with the screen off and on for every seed.
 
@@ -52,7 +53,8 @@ def screen_effect(problem: Problem, optimizer: str, N: int, *, start=None, budge
         Default forward difference embedded.
     budget : int
     seeds : iterable of int
-    targets : sequence of float
+    gains : sequence of float
+        Decades below the start's score (the score of the run's first evaluation).
     options : dict, optional
         The optimizer's own options, the same in both arms.
     family : str
@@ -73,8 +75,9 @@ def screen_effect(problem: Problem, optimizer: str, N: int, *, start=None, budge
                 r = optimize(problem, optimizer, N, seed=seed, budget=budget, start=start,
                              options={**(options or {}), "screen_unstable": screen},
                              family=family)
-            reached = tuple(next((p.evaluations for p in r.trace if p.score <= target), None)
-                            for target in targets)
+            first = r.trace[0].score if r.trace else np.inf
+            reached = tuple(next((p.evaluations for p in r.trace if p.score <= first - gain),
+                                 None) if np.isfinite(first) else None for gain in gains)
             rows.append(EffectRow(screen, int(seed), r.evaluations, r.screened, r.score,
                                   reached, r.status, r.lambdas))
     return rows

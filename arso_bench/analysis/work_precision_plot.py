@@ -103,7 +103,7 @@ def _legend_handles(points: list[Point]) -> list[Line2D]:
 
 
 def plot_work_precision(points: list[Point], title: str, path=None, *, ax=None):
-    """Score (as 10^score, the geometric mean of J_i / J_fd_i) against cost.
+    """Score (as 10^score, the geometric mean of J_i / s_i, s_i the signal) against cost.
 
     Parameters
     ----------
@@ -121,7 +121,7 @@ def plot_work_precision(points: list[Point], title: str, path=None, *, ax=None):
     matplotlib.figure.Figure
     """
     ax = canvas.axes(ax, figsize=(9.5, 6.0), layout="constrained")
-    _axes(ax, "error: geometric mean over states of J_i / J_i(fd at the problem's T)")
+    _axes(ax, "error: geometric mean over states of J_i / s_i (signal at the problem's T)")
     _series(ax, points, lambda p: 10.0 ** p.score if np.isfinite(p.score) else np.inf)
     _cost_ticks(ax, points)
     ax.legend(handles=_legend_handles(points), loc="upper left", bbox_to_anchor=(1.01, 1.0),

@@ -137,7 +137,7 @@ def _print(r: dict, result) -> None:
 
 def _screen_effect(args, problem, lambdas) -> dict:
     from ..linear.screen import stability_screen
-    from ..analysis.screen_effect import TARGETS, costs, screen_effect
+    from ..analysis.screen_effect import GAINS, costs, screen_effect
 
     budget, seeds = args.budget, range(args.seeds)
     rows = screen_effect(problem, args.optimizer, len(lambdas), start=lambdas, budget=budget,
@@ -150,8 +150,8 @@ def _screen_effect(args, problem, lambdas) -> dict:
             "evaluations": int(np.median([r.evaluations for r in mine])),
             "screened": int(np.median([r.screened for r in mine])),
             "score": json_number(float(np.median([r.score for r in mine]))),
-            "to_target": {f"{t:g}": _median_reached([r.to_target[j] for r in mine])
-                          for j, t in enumerate(TARGETS)}}
+            "to_target": {f"start-{g:g}": _median_reached([r.to_target[j] for r in mine])
+                          for j, g in enumerate(GAINS)}}
     return {"optimizer": args.optimizer, "family": args.family, "budget": budget,
             "seeds": len(seeds),
             "start": list(lambdas), "arms": arms,
@@ -169,8 +169,8 @@ def _print_effect(e: dict) -> None:
     print(f"\nscreen effect: {e['optimizer']} from {tuple(e['start'])}"
           + ("" if e["family"] == "free" else f" in family {e['family']}")
           + f", budget {e['budget']}, "
-          f"{e['seeds']} seeds (medians; to target: evaluations until the best score <= target,"
-          " runs reaching it)")
+          f"{e['seeds']} seeds (medians; to start-g: evaluations until the best score is g "
+          "decades below the start's, runs reaching it)")
     targets = list(e["arms"]["off"]["to_target"])
     header = ["screen", "evaluations", "screened", "best score"] + \
              [f"to {t}" for t in targets]

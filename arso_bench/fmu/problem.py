@@ -4,7 +4,7 @@
   as the model description gives them; a state's ``min`` and ``max``, where given, are its
   abort bounds (ours). x0: the states after the FMU's initialisation from its start values
   (:class:`.instance.Instance`). A state's ``nominal`` is kept in the summary only: the
-  score is scale-free already (each J_i is divided by forward difference's J_i, see
+  score is scale-free already (each J_i is divided by the state's own signal, see
   :mod:`arso_bench.scoring`), so no state scale enters it.
 - Inputs: the real variables of causality "input", held at their start values, or read from
   ``csv=FILE`` (:mod:`.held`), held over each period. A model with no input gets one

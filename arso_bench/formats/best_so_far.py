@@ -2,7 +2,8 @@
 
 Choices (ours):
 
-- f = 10**score, the geometric mean over states of J_i / J_i(forward difference): positive,
+- f = 10**score, the geometric mean over states of J_i / s_i (s_i the state's signal,
+  :mod:`arso_bench.scoring`): positive,
   minimised, and a ratio, as both post-processors expect of an objective value; a score
   whose power overflows, or that is null (an aborted best so far), is f = +inf;
 - a function is a (problem, instance) of the store, numbered 1, 2, ... in the order of

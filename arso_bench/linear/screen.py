@@ -18,9 +18,9 @@ reference, not along the candidate's own run, treats each frozen-time eigenvalue
 held for the whole run, and ignores the input and the nonlinearity. A candidate it rejects
 may well run to the end with a good J, and one it passes may still abort. Measured (a
 grid of step 0.005 and 200,000 uniform draws, seed 0): on aircraft12 it rejects forward
-difference itself (the default start and the score's unit, J finite), and at N = 1 every
-lambda_0 in [0.40, 2], among them the best one-parameter operator (0.75, score -0.25,
-against -0.11 for the best it accepts, 0.395); on aircraft6 at N = 2, of the candidates in
+difference itself (the default start, J finite), and at N = 1 every lambda_0 in [0.40, 2],
+among them the best one-parameter operator (0.75, score -0.20, against -0.06 for the best it
+accepts, 0.395); on aircraft6 at N = 2, of the candidates in
 [-5, 5]^2 that run to the end (9,225) it rejects 4,078, and it passes 2 that abort.
 :meth:`arso_bench.Optimizer.objective` warns when it rejects the start, the objective
 simulates every candidate it rejects (unseen by the method, uncharged) to count exactly how
