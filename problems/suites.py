@@ -18,10 +18,9 @@ the operators a simulator can use; free at N = 1, where it leaves nothing to sea
 ``standard`` judges every run's final operator on its system's two other inputs as well
 (tuned on one, judged on the others: the report's "Held-out inputs").
 
-The instances, families and budget rules are ours: 100 N for ``standard``, sized so that the full
-suite with every built-in optimizer runs in about an hour on two cores (see results/README.md
-for the measured time), and 200 N for ``hard``, whose N go only to 4 and whose trials abort
-more often. 15 seeds, each its own start under the protocol of record
+The instances, families and budget rules are ours: 100 N for ``standard`` (a few hundred
+evaluations, what a model's tuning may cost beside its simulation) and 200 N for ``hard``,
+whose N go only to 4 and whose trials abort more often. 15 seeds, each its own start under the protocol of record
 (:mod:`arso_bench.harness.instances`), as COCO's 15 instances per function.
 """
 from __future__ import annotations

@@ -39,3 +39,30 @@ def test_table_1a_shows_the_best_of_any_optimizer_beside_arso(cstr_facts):
             record("ipopt", 2, [0.5, 0.25], [1.5, -0.5])]
     header = table_1a(runs, "cstr", cstr_facts).splitlines()[0]
     assert "ARSO-2 ours" in header and "best N=2: ipopt" in header
+
+
+def test_a_store_scored_against_forward_difference_is_reported_in_that_unit(local_store, tmp_path):
+    import json
+    import shutil
+
+    import numpy as np
+
+    from arso_bench.report.build import build
+    from arso_bench.report.units import fd_J
+    from arso_bench.scoring import MEANING
+
+    store = shutil.copytree(local_store, tmp_path / "store")
+    assert f"Score: {MEANING}" in (store / "report.md").read_text()
+    # The same runs as a store made before the signal unit would hold them.
+    J_fd = fd_J(json.loads((store / "problems.json").read_text())["oscillator"])
+    lines = []
+    for line in (store / "runs.jsonl").read_text().splitlines():
+        r = json.loads(line)
+        if r.get("J") is not None and r.get("score") is not None:
+            r["score"] = float(np.mean(np.log10(np.asarray(r["J"]) / J_fd)))
+        lines.append(json.dumps(r))
+    (store / "runs.jsonl").write_text("\n".join(lines) + "\n")
+    text = build(store)["markdown"]
+    assert MEANING not in text
+    assert ("Score: mean over states of log10(J_i / J_i(forward difference)) on oscillator, "
+            "the unit of the score when this store was made") in text

@@ -88,8 +88,9 @@ def run(args) -> int:
     header = ["score at T ="] + [f"{T:g} s" for T in periods]
     rows = [[name] + [("aborted" if table[name, T].aborted else fmt(table[name, T].score))
                       for T in periods] for name in names]
-    print(f"{problem.name} ({problem.variant}): score = mean_i log10(J_i / J_i(fd at "
-          f"T = {problem.T:g} s)), tuned by {method} in family {family} with budget {budget}")
+    print(f"{problem.name} ({problem.variant}): score = mean_i log10(J_i / s_i), s_i each "
+          f"state's signal at T = {problem.T:g} s, tuned by {method} in family {family} with "
+          f"budget {budget}")
     print(render(header, rows))
     print("\nbest at each cost (derivative evaluations per simulated second):")
     print(render(["evals/s", "operator", "T", "score"],

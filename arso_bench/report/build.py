@@ -12,7 +12,7 @@ from collections import Counter
 from ..harness.store import Store
 from ..harness.sweep import store_facts
 from ..scoring import MEANING
-from . import card, dominance, easel, figures, held_out, protocol, statistics, tables
+from . import card, dominance, easel, figures, held_out, protocol, statistics, tables, units
 from .cells import best_scores
 from .families import families_table
 from .runtimes import DISTANCES, ECDF_DISTANCES, as_arrays, label, summary
@@ -57,7 +57,8 @@ def build(directory, jobs: int | None = None) -> dict:
     (directory / "figures").mkdir(exist_ok=True)
     record = statistics.section(records, traces, directory, suite_title(problems))
     pending = record["pending"]
-    parts = [_header(store, records), record["top"], protocol.section(records)]
+    parts = [_header(store, records, units.old_units(records, facts)), record["top"],
+             protocol.section(records)]
     for problem in problems:
         runs = [r for r in records if r["problem"] == problem]
         f = facts.get(problem)
@@ -98,7 +99,7 @@ def suite_title(problems: list[str]) -> str:
     return ", ".join(problems) if len(problems) <= 3 else f"{len(problems)} problems"
 
 
-def _header(store: Store, records: list[dict]) -> str:
+def _header(store: Store, records: list[dict], old: list[str]) -> str:
     status = Counter(r["status"] for r in records)
     budgets = sorted({r["budget"] for r in records})
     seeds = Counter((r["problem"], label(r), r["N"]) for r in records)
@@ -115,7 +116,11 @@ def _header(store: Store, records: list[dict]) -> str:
                      f"{s['runs_done']} runs in {s.get('elapsed_seconds', 0):.0f} s"
                      + ("" if s.get("complete") else " (did not complete)")
                      + (f"; `{' '.join(s['argv'])}`" if s.get("argv") else ""))
-    lines += ["", f"Score: {MEANING}; lower is better. 'within d': share of runs whose final "
+    meaning = MEANING if not old else (
+        f"mean over states of log10(J_i / J_i(forward difference)) on {', '.join(old)}, the "
+        "unit of the score when this store was made (today's is each state's signal, "
+        "docs/problems.md, 'The score'), 0 is forward difference")
+    lines += ["", f"Score: {meaning}; lower is better. 'within d': share of runs whose final "
               "score is within d decades of the target base for that problem and N (its "
               "reference, see Protocol). 'evals to d': median evaluations until "
               "the best so far got there, counting runs that never did as infinite (so '-' "

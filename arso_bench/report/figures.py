@@ -31,7 +31,7 @@ from ..analysis import canvas
 from .runtimes import ECDF_DISTANCES, best_known, curve, label, runtime, score_of
 from .tables import best_arso
 
-SCORE = "score [decades of signal]"
+SCORE = "score [decades]"
 EVALS = "evaluations (the objective's count)"
 MARKERS = "osD^v<>Ph*Xp"
 # Top of the score axis of the convergence plot, decades (0 is an error as large as the

@@ -110,7 +110,7 @@ def table_1a(records: list[dict], problem: str, facts: dict) -> str:
             columns.append((p["lambdas"], p["J"], None))
     rows = [[name] + [num(J[i]) if J and i < len(J) else "-" for _, J, _ in columns]
             for i, name in enumerate(state_labels(facts))]
-    rows.append(["score [decades vs fd]"] + [decades(s) for _, _, s in columns])
+    rows.append(["score [decades]"] + [decades(s) for _, _, s in columns])
     rows.append(["lambda"] + [lambdas_text(lam) for lam, _, _ in columns])
     return markdown(header, rows)
 
@@ -139,7 +139,7 @@ def table_1b(facts: dict, N_max: int | None = None) -> str:
     columns += [dict(name=f"paper {p['label']}" + (f" T={p['T']:g} s" if p["T"] else ""),
                      J=p["J"], ours=False) for k, p in enumerate(paper) if k not in used]
     rows = [[name] + [_J(c, i) for c in columns] for i, name in enumerate(state_labels(facts))]
-    rows.append(["score [decades vs fd]"] + [decades(c["score"]) if c["ours"] else "-"
+    rows.append(["score [decades]"] + [decades(c["score"]) if c["ours"] else "-"
                                              for c in columns])
     rows.append(["derivative evals / s"] + [num(c["rate"]) if c["ours"] else "-"
                                             for c in columns])
