@@ -7,6 +7,7 @@ import arso_bench
 from arso_bench import (OptionError, Result, get_optimizer, get_problem, optimize,
                         performance_index, reference, simulate)
 from arso_bench.harness.plan import plan
+from scores import fd_score
 
 
 def test_public_functions_take_a_problem_name():
@@ -27,7 +28,7 @@ def test_nelder_mead_stays_in_its_bounds():
                  bounds=box)
     lam = np.array(r.lambdas)
     assert np.all(lam >= [0.0, -1.0]) and np.all(lam <= [1.5, 0.5])
-    assert r.success and r.score < -0.5  # clipped, the search still improves on fd (0)
+    assert r.success and r.score < fd_score("oscillator") - 0.5  # clipped, still improves
 
 
 def _result(status, score):

@@ -6,6 +6,7 @@ together they take over a minute, most of it the figures of run, report and work
 """
 import argparse
 import csv
+import functools
 import json
 import os
 import shutil
@@ -61,6 +62,15 @@ def test_help(tmp_path, command):
 REAL_CALLS = {}
 
 
+@functools.cache
+def oscillator_optimum() -> float:
+    """The best score of the oscillator at N = 2 in the free family, the simplex run to the
+    score's resolution (what 50 evaluations of Nelder-Mead from (1, 0) reach there)."""
+    return arso_bench.optimize("oscillator", "nelder-mead", 2, seed=0, budget=3000,
+                               start=(1.5, -0.5), family="free",
+                               options=dict(xatol=1e-10, fatol=1e-12)).score
+
+
 def real_call(*commands: str):
     """Mark a test as the real call of ``commands``, in the slow tier."""
     def register(test):
@@ -96,7 +106,7 @@ def test_optimize(tmp_path):
     r = json.loads(ok(tmp_path, "optimize", "--problem", "oscillator", "--optimizer",
                       "nelder-mead", "--params", "2", "--budget", "50", "--start", "1,0",
                       "--family", "free", "--json"))
-    assert r["score"] == pytest.approx(-0.92218, abs=1e-5) and r["evaluations"] <= 50
+    assert r["score"] == pytest.approx(oscillator_optimum(), abs=1e-5) and r["evaluations"] <= 50
 
 
 @pytest.mark.process
@@ -124,7 +134,7 @@ def test_run_then_report(tmp_path):
        "2", "--seeds", "1", "--budget", "50", "--jobs", "1", "--out", "store", "--quiet")
     record, = [json.loads(line) for line in (tmp_path / "store" / "runs.jsonl").open()]
     assert record["optimizer"] == "nelder-mead" and record["evaluations"] <= 50
-    assert record["score"] == pytest.approx(-0.92218, abs=1e-5)
+    assert record["score"] == pytest.approx(oscillator_optimum(), abs=1e-5)
     (tmp_path / "store" / "summary.csv").unlink()
     assert "report: store/report.md" in ok(tmp_path, "report", "store")
     row, = csv.DictReader((tmp_path / "store" / "summary.csv").open())

@@ -3,7 +3,7 @@
 Parametrised over the built-in optimizers (every installed one with
 ``ARSO_BENCH_CONFORMANCE=all``, as a plugin author runs it: ``tests/builtin.py``), so a newly
 registered optimizer is tested without a line here. On the oscillator at N = 2: the budget is respected exactly, a seed fixes the result,
-the start (forward difference, score 0 by definition) is improved on, a start outside the
+the start (forward difference) is improved on, a start outside the
 stable set or a box far away ends the run in order with no NaN in the result, and nothing
 is printed or warned. Every gradient method started next to the stability boundary of
 aircraft6, where its first steps leave the stable set, backs off and recovers.
@@ -16,6 +16,7 @@ from arso_bench.plugins import optimizers as registry
 
 from builtin import conformance_optimizers, names_of
 from commands import said
+from scores import fd_score
 
 NAMES = conformance_optimizers()
 GRADIENT_NAMES = [name for name in names_of(NAMES) if get_optimizer(name).uses_gradient]
@@ -63,8 +64,8 @@ def test_same_seed_same_result(name):
 def test_improves_on_forward_difference(name):
     r = run(name, 1000)
     assert r.status in ("budget", "done"), r.message
-    # Forward difference scores 0; the optimum at N = 2 is near -0.92.
-    assert r.score < -0.5
+    # The optimum at N = 2 is about 0.92 decades below forward difference.
+    assert r.score < fd_score("oscillator") - 0.5
 
 
 @pytest.mark.parametrize("name", NAMES)
@@ -102,5 +103,5 @@ NEXT_TO_BOUNDARY = (1.42, 0.0)
 def test_gradient_method_backs_off_from_the_stability_boundary(name):
     r = optimize("aircraft6", name, 2, seed=0, budget=2000, start=NEXT_TO_BOUNDARY)
     assert r.status in ("budget", "done"), r.message
-    # Better than forward difference (0), far below the start's +1.22.
-    assert r.score < -0.5
+    # Better than forward difference, far below the start.
+    assert r.score < fd_score("aircraft6") - 0.5

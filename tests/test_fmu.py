@@ -29,6 +29,7 @@ from arso_bench.plugins import PluginError
 from arso_bench.problem import Problem, ProblemError, State
 from arso_bench.problems.vanderpol import vanderpol
 from commands import in_a_process, in_process, said
+from scores import fd_score
 
 SOURCES = Path(__file__).with_name("fmu_src")
 HEADERS = Path(fmpy.__file__).with_name("c-code")
@@ -179,7 +180,7 @@ def test_nelder_mead_finds_the_same_lambdas(fmus):
     b = optimize(q, "nelder-mead", 2, seed=3, budget=300)
     assert a.evaluations == b.evaluations and a.status == b.status
     np.testing.assert_allclose(a.lambdas, b.lambdas, rtol=0, atol=1e-6)
-    assert a.score == pytest.approx(b.score, rel=1e-9) and a.score < -1.0
+    assert a.score == pytest.approx(b.score, rel=1e-9) and a.score < fd_score(q) - 1.0
 
 
 def test_optimize_on_the_command_line(fmus):

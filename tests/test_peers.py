@@ -10,6 +10,7 @@ from arso_bench import get_problem, optimize
 from arso_bench.harness.overhead import PEERS, overhead
 from arso_bench.optimizers.penalty import PENALTY
 from arso_bench.plugins import PluginError, Registry
+from scores import fd_score
 
 pytestmark = pytest.mark.filterwarnings("error")
 
@@ -41,11 +42,11 @@ def test_a_seed_fixes_the_run_and_another_changes_it(name):
 
 @pytest.mark.parametrize("name", PEERS)
 def test_improves_on_forward_difference_within_a_small_budget(name):
-    # TwoPointsDE's population of 30 needs more generations (-0.43 after 150).
+    # TwoPointsDE's population of 30 needs more generations (0.43 decades after 150).
     r = run(name, 300 if name == "ng-twopointsde" else 150)
     assert r.status in ("budget", "done"), r.message
-    # Forward difference, the start, scores 0; the optimum at N = 2 is near -0.92.
-    assert r.score < -0.5
+    # The optimum at N = 2 is about 0.92 decades below forward difference, the start.
+    assert r.score < fd_score("oscillator") - 0.5
 
 
 @pytest.mark.parametrize("name", PEERS)

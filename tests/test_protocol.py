@@ -140,7 +140,7 @@ def test_a_stale_reference_is_refused(table):
     with pytest.raises(StaleReference, match="python -m arso_bench references"):
         check(table, np.array(table.J_scale) * (1 + 1e-6))
     record = run(RunSpec("oscillator", "arso", (), 2, 1, 100, instance=True))[0]
-    record["score"] += 1e-3  # scored against another forward difference
+    record["score"] += 1e-3  # scored against another unit
     assert cells.bases([record])[("oscillator", None, 2)][1] == "store"
 
 
@@ -257,12 +257,12 @@ def test_the_report_judges_each_run_against_the_reference(table):
                                        [2], 3, 400)]
     text = dominance.section(records)
     assert "### oscillator N=2" in text
-    fd = np.array(table.J_scale)
+    unit = np.array(table.J_scale)
     for o in ("arso", "nelder-mead"):
         runs = [r for r in records if r["optimizer"] == o]
         counts = [sum(dominance.verdict(r["J"], table.J) == v for r in runs)
                   for v in dominance.VERDICTS]
-        hv = hypervolume(np.log10(np.array([r["J"] for r in runs]) / fd), np.zeros(len(fd)))
+        hv = hypervolume(np.log10(np.array([r["J"] for r in runs]) / unit), np.zeros(len(unit)))
         assert f"| {o} | 3 | {' | '.join(map(str, counts))} | {hv:.4g} |" in text
     head = protocol.section(records)
     assert "6 runs from their seed's own start" in head and "reference: nelder-mead" in head

@@ -12,6 +12,7 @@ from arso_bench.engine.simulation import performance_index
 from arso_bench.scoring import J_scale, score
 from arso_bench.registry import get_optimizer, get_problem
 from arso_bench.objective import Objective
+from scores import fd_score
 
 
 def test_screened_candidates_are_counted_by_what_they_would_have_done():
@@ -37,8 +38,8 @@ def test_a_screened_candidate_worse_than_the_best_is_not_counted_better():
     p = get_problem("aircraft12")
     obj = Objective(p, 1, budget=10, screen=True)
     obj.vector((0.395,))  # the best one-parameter operator the screen passes
-    assert obj.evaluations == 1 and obj.screened == 0 and obj.best_score < 0
-    obj.vector((1.0,))  # forward difference: rejected, runs, score 0 (worse)
+    assert obj.evaluations == 1 and obj.screened == 0 and obj.best_score < fd_score(p)
+    obj.vector((1.0,))  # forward difference: rejected, runs, scores worse
     assert (obj.screened, obj.screened_run, obj.screened_better) == (1, 1, 0)
 
 

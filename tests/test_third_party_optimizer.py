@@ -7,6 +7,7 @@ import sys
 import arso_bench.registry
 from arso_bench import list_optimizers, optimize
 from arso_bench.plugins import Registry
+from scores import fd_score
 
 DIST, MODULE, NAME = "arso-bench-coordinate-search", "arso_coordinate_search", "coordinate-search"
 
@@ -120,7 +121,7 @@ def test_installed_plugin_is_found_and_runs_and_is_gone_off_its_path(tmp_path, m
             assert NAME in list_optimizers() and "arso" in list_optimizers()
             r = optimize("oscillator", NAME, 2, seed=0, budget=400, options={"s": 0.2})
             assert r.status in ("budget", "done"), r.message
-            assert r.score < -0.5 and r.evaluations <= 400
+            assert r.score < fd_score("oscillator") - 0.5 and r.evaluations <= 400
     finally:
         sys.modules.pop(MODULE, None)
     importlib.invalidate_caches()

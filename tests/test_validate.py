@@ -14,6 +14,7 @@ from arso_bench.registry import get_problem
 from arso_bench.problem import ProblemError
 
 from commands import in_a_process
+from scores import fd_score
 
 UNTRACEABLE = {"vdp-mathsin": "folds to a constant", "vdp-branch": "truth value",
                "vdp-max": "truth value"}
@@ -52,7 +53,7 @@ def test_untraceable_rhs_loads_with_gradients_and_linearisation_refused(outside,
         run_stability(problem, (1.5, -0.5))
     # The methods that need only values still work, on the compiled path.
     r = optimize(problem, "nelder-mead", 2, seed=0, budget=200)
-    assert r.status in ("done", "budget") and r.score < -0.5
+    assert r.status in ("done", "budget") and r.score < fd_score(problem) - 0.5
 
 
 def test_math_sin_is_caught_by_its_values_not_missed_as_a_zero_jacobian(outside):

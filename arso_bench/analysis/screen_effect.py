@@ -17,6 +17,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..engine.simulation import performance_index
+from ..family import get_family
+from ..scoring import J_scale, score
 from ..api import optimize
 from ..problem import Problem
 from ..linear.screen import stability_screen
@@ -54,7 +56,8 @@ def screen_effect(problem: Problem, optimizer: str, N: int, *, start=None, budge
     budget : int
     seeds : iterable of int
     gains : sequence of float
-        Decades below the start's score (the score of the run's first evaluation).
+        Decades below the start's score, the same for both arms (the start is scored here,
+        outside the runs: with the screen on, a run never evaluates a start it rejects).
     options : dict, optional
         The optimizer's own options, the same in both arms.
     family : str
@@ -65,6 +68,10 @@ def screen_effect(problem: Problem, optimizer: str, N: int, *, start=None, budge
     list of EffectRow
         Screen off then on, per seed.
     """
+    fam = get_family(family, N)
+    lam0 = (np.asarray(start, dtype=float) if start is not None
+            else fam.c if fam.P else np.eye(1, N).ravel())  # the objective's default start
+    first = float(score(performance_index(problem, lam0), J_scale(problem)))
     rows = []
     for seed in seeds:
         for screen in (False, True):
@@ -75,7 +82,6 @@ def screen_effect(problem: Problem, optimizer: str, N: int, *, start=None, budge
                 r = optimize(problem, optimizer, N, seed=seed, budget=budget, start=start,
                              options={**(options or {}), "screen_unstable": screen},
                              family=family)
-            first = r.trace[0].score if r.trace else np.inf
             reached = tuple(next((p.evaluations for p in r.trace if p.score <= first - gain),
                                  None) if np.isfinite(first) else None for gain in gains)
             rows.append(EffectRow(screen, int(seed), r.evaluations, r.screened, r.score,
