@@ -83,9 +83,10 @@ def run(args) -> int:
         rows.append([f"J{i + 1} {s.name} [{s.unit}]", fmt(signal[i])] +
                     [fmt(r["J"][s.name]) if not r["aborted"] else "aborted" for r in results] +
                     [fmt(p.J[i] if i < len(p.J) else None) for p in problem.published])
+    # No score for the paper's columns: its J may be in other units than the model's (the
+    # aircraft12 rebuild is in SI, the paper most likely in ft).
     rows.append(["score [decades]", ""] + [fmt(r["score"], 4) for r in results]
-                + [fmt(score(np.array(p.J), signal), 4) if len(p.J) == problem.n else ""
-                   for p in problem.published])
+                + [""] * len(problem.published))
     rows.append(["derivative evals / s", ""]
                 + [fmt(r["derivative_evals_per_second"]) for r in results]
                 + [""] * len(problem.published))
