@@ -20,8 +20,9 @@ the operators a simulator can use; free at N = 1, where it leaves nothing to sea
 
 The instances, families and budget rules are ours: 100 N for ``standard`` (a few hundred
 evaluations, what a model's tuning may cost beside its simulation) and 200 N for ``hard``,
-whose N go only to 4 and whose trials abort more often. 15 seeds, each its own start under the protocol of record
-(:mod:`arso_bench.harness.instances`), as COCO's 15 instances per function.
+whose N go only to 4 and whose trials abort more often. 15 seeds, each its own start under
+the protocol of record (:mod:`arso_bench.harness.instances`), as COCO's 15 instances per
+function.
 """
 from __future__ import annotations
 

@@ -1,8 +1,8 @@
 """The normalised objectives f_i = log10(J_i / s_i), compiled and symbolic.
 
 Each state's error in decades of its own signal s_i (0: an error as large as the signal):
-the normalisation the shared score uses (:mod:`arso_bench.scoring`), kept as a vector. The symbolic form gives the
-exact Jacobian for the gradient-based refinements of the Pareto set.
+the normalisation the shared score uses (:mod:`arso_bench.scoring`), kept as a vector. The
+symbolic form gives the exact Jacobian for the gradient-based refinements of the Pareto set.
 """
 from __future__ import annotations
 

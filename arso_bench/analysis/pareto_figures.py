@@ -2,10 +2,11 @@
 
 Each function draws one figure, into the caller's ``fig`` or ``ax`` or a new Figure
 (:mod:`.canvas`), returns it and, given a path, writes it there (PNG).
-Objectives are f_i = log10(J_i / s_i) in decades of each state's signal s_i; points are coloured by the shared score
-mean_i f_i.
-The optimizers' final points, when given, are drawn over the set, one marker and colour per
-optimizer; stale runs (recorded with another version of the problem) are left out.
+
+Objectives are f_i = log10(J_i / s_i) in decades of each state's signal s_i; points are
+coloured by the shared score mean_i f_i. The optimizers' final points, when given, are drawn
+over the set, one marker and colour per optimizer; stale runs (recorded with another version
+of the problem) are left out.
 """
 from __future__ import annotations
 
