@@ -9,8 +9,8 @@ lambdas, J, the method and run that found it, the command and the date.
 
 A reference belongs to the problem as it was when it was made: each entry keeps the score's
 unit on the problem (``J_scale``, each state's signal, :func:`arso_bench.scoring.J_scale`),
-and an entry whose problem now gives another unit (relative difference above STALE_RTOL) is
-stale: :func:`reference` refuses it in one line
+and an entry whose problem now gives another unit, or another J at the entry's lambdas
+(relative difference above STALE_RTOL), is stale: :func:`reference` refuses it in one line
 that names the command to refresh the table. The table is ``problems/references.json``
 beside the built-in problems; a problem with no entry gets its targets from the store's own
 best (and the report says so).
@@ -81,14 +81,19 @@ def reference(problem: str, N: int, family: str = "free",
     return load(path).get(key_of(problem, N, family))
 
 
-def check(ref: Reference, J_scale) -> None:
+def check(ref: Reference, J_scale, J=None) -> None:
     """A StaleReference, one line, if ``J_scale`` (the score's unit on the problem now) is
-    not the one the reference was made on."""
-    now, then = np.asarray(J_scale, float), np.asarray(ref.J_scale, float)
-    if now.shape != then.shape or not np.allclose(now, then, rtol=STALE_RTOL, atol=0):
-        raise StaleReference(f"the reference of {key_of(*ref.key)} was made on another "
-                             f"version of {ref.problem} (its score's unit differs); "
-                             f"refresh the table with {REFRESH}")
+    not the one the reference was made on, or ``J`` (the problem's J now at the reference's
+    lambdas, if given) is not the reference's: the unit sees a changed reference trajectory,
+    J a changed model or stepper."""
+    for what, now, then in (("its score's unit", J_scale, ref.J_scale), ("its J", J, ref.J)):
+        if now is None:
+            continue
+        now, then = np.asarray(now, float), np.asarray(then, float)
+        if now.shape != then.shape or not np.allclose(now, then, rtol=STALE_RTOL, atol=0):
+            raise StaleReference(f"the reference of {key_of(*ref.key)} was made on another "
+                                 f"version of {ref.problem} ({what} differs); refresh the "
+                                 f"table with {REFRESH}")
 
 
 def write(references: dict[str, Reference], path: str | Path) -> None:

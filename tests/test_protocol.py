@@ -136,9 +136,11 @@ def test_a_run_below_its_reference_is_flagged(table):
 
 
 def test_a_stale_reference_is_refused(table):
-    check(table, table.J_scale)
-    with pytest.raises(StaleReference, match="python -m arso_bench references"):
+    check(table, table.J_scale, table.J)
+    with pytest.raises(StaleReference, match="its score's unit differs.*python -m arso_bench"):
         check(table, np.array(table.J_scale) * (1 + 1e-6))
+    with pytest.raises(StaleReference, match="its J differs"):
+        check(table, table.J_scale, np.array(table.J) * (1 + 1e-6))
     record = run(RunSpec("oscillator", "arso", (), 2, 1, 100, instance=True))[0]
     record["score"] += 1e-3  # scored against another unit
     assert cells.bases([record])[("oscillator", None, 2)][1] == "store"
@@ -292,3 +294,19 @@ def test_a_run_records_its_settings_and_a_resume_under_other_defaults_is_refused
     del older["settings"]  # a store from before records held them
     (tmp_path / "s" / "runs.jsonl").write_text(json.dumps(older) + "\n")
     check_settings(Store(tmp_path / "s"))
+
+
+@pytest.mark.slow
+def test_the_committed_references_are_current():
+    """Every entry of the package's own table: its unit and its J at its lambdas are those of
+    the problem today (a changed model, stepper or unit makes the table stale)."""
+    from arso_bench import J_scale, get_problem, performance_index
+    from arso_bench.references import TABLE, load
+
+    table = load(str(TABLE))  # by path: the fixture above installs tables of its own
+    assert "aircraft6 N=2 free" in table
+    for ref in table.values():
+        p = get_problem(ref.problem)
+        check(ref, J_scale(p), performance_index(p, np.array(ref.lambdas)))
+        assert ref.score == pytest.approx(np.mean(np.log10(np.array(ref.J) / ref.J_scale)),
+                                          abs=1e-12)

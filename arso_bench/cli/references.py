@@ -15,6 +15,9 @@ import sys
 import tempfile
 from datetime import datetime, timezone
 
+import numpy as np
+
+from ..engine.simulation import performance_index
 from ..family import get_family
 from ..harness.executors import executor
 from ..harness.plan import plan
@@ -100,7 +103,8 @@ def run(args) -> int:
             kept = table.get(key)
             if kept is not None:
                 try:
-                    check(kept, ref.J_scale)
+                    check(kept, ref.J_scale,
+                          performance_index(problems[problem], np.array(kept.lambdas)))
                 except StaleReference as stale:
                     print(f"arso-bench: warning: {stale}; replaced", file=sys.stderr)
                     kept = None
