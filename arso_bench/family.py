@@ -166,6 +166,11 @@ class Family:
             return theta
         return self.c + theta @ self.A.T
 
+    def default_start(self) -> np.ndarray:
+        """The start of a search that is given none, in lambdas: the family's
+        Adams-Bashforth P, or forward difference embedded for the free family."""
+        return self.c.copy() if self.P else np.eye(1, self.N).ravel()
+
     def residuals(self, lambdas) -> np.ndarray:
         """V lambdas - b of the family's P conditions, shape (P,) or (B, P)."""
         V, b = order_conditions(self.P, self.N)

@@ -148,9 +148,7 @@ class Objective:
         N = self.dim = self.family.dim
         self.bounds = np.tile([-5.0, 5.0], (N, 1)) if bounds is None else \
             np.asarray(bounds, dtype=float).reshape(N, 2)
-        if start is None:  # forward difference embedded, or the family's Adams-Bashforth P
-            start = self.family.c if self.family.P else np.eye(1, self.n_params).ravel()
-        self.start = self.family.theta(start)
+        self.start = self.family.theta(self.family.default_start() if start is None else start)
         if not (np.all(np.isfinite(self.bounds)) and np.all(self.bounds[:, 0] < self.bounds[:, 1])):
             raise ValueError("bounds must be finite with lower < upper")
         if not np.all(np.isfinite(self.start)):

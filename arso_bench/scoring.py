@@ -37,18 +37,20 @@ def J_scale(problem: Problem) -> np.ndarray:
     """
     cache = problem._cache
     if cache.J_scale is None:
-        ref = reference(problem)
-        s = np.sqrt(np.mean((ref[1:] - ref[0]) ** 2, axis=0))
+        s = _signal(problem)
         cache.J_scale = np.where(s > 0, s, 1.0)
         cache.J_scale.flags.writeable = False
     return cache.J_scale
 
 
+def _signal(problem: Problem) -> np.ndarray:
+    ref = reference(problem)
+    return np.sqrt(np.mean((ref[1:] - ref[0]) ** 2, axis=0))
+
+
 def still_states(problem: Problem) -> list[str]:
     """The names of the states whose reference never moves (no signal to measure against)."""
-    ref = reference(problem)
-    return [st.name for st, moves in zip(problem.states, np.any(ref[1:] != ref[0], axis=0))
-            if not moves]
+    return [st.name for st, s in zip(problem.states, _signal(problem)) if not s > 0]
 
 
 def not_integrating(J: np.ndarray, scale: np.ndarray) -> list[int]:

@@ -42,6 +42,7 @@ def test_evaluate_scores_each_operator_against_the_signal_and_names_what_it_does
     assert out.returncode == 0, out.stderr
     doc = json.loads(out.stdout)
     signal = doc["signal"]
+    assert doc["no_signal"] == [] and set(signal) == {"y", "v"}
     for r in doc["results"]:
         J = r["J"]
         assert r["score"] == pytest.approx(

@@ -7,7 +7,7 @@ import pytest
 
 from arso_bench import get_problem
 from arso_bench.family import get_family
-from arso_bench.harness.instances import SPREAD, default_start, instance_start
+from arso_bench.harness.instances import SPREAD, instance_start
 from arso_bench.harness.plan import RunSpec, plan
 from arso_bench.harness.record import execute
 from arso_bench.references import Reference, StaleReference, check, key_of, load, write
@@ -65,7 +65,7 @@ def test_instance_starts_follow_the_stated_distribution_in_the_family():
     draws = np.array([instance_start(p, fam, seed) for seed in range(200)])
     # In the family (sum = 1), centred on its default start, spread SPREAD in theta.
     np.testing.assert_allclose(draws.sum(axis=1), 1.0, atol=1e-12)
-    theta = draws[:, 1:] - fam.theta(default_start(fam))
+    theta = draws[:, 1:] - fam.theta(fam.default_start())
     assert abs(theta.mean()) < 4 * SPREAD / np.sqrt(theta.size)
     assert theta.std() == pytest.approx(SPREAD, rel=0.1)
     # Restarts draw anew, reproducibly.

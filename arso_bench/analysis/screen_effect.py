@@ -68,10 +68,8 @@ def screen_effect(problem: Problem, optimizer: str, N: int, *, start=None, budge
     list of EffectRow
         Screen off then on, per seed.
     """
-    fam = get_family(family, N)
-    lam0 = (np.asarray(start, dtype=float) if start is not None
-            else fam.c if fam.P else np.eye(1, N).ravel())  # the objective's default start
-    first = float(score(performance_index(problem, lam0), J_scale(problem)))
+    lam0 = get_family(family, N).default_start() if start is None else start
+    first = float(score(performance_index(problem, np.asarray(lam0, float)), J_scale(problem)))
     rows = []
     for seed in seeds:
         for screen in (False, True):

@@ -70,6 +70,7 @@ def run(args) -> int:
     if args.json:
         print(json.dumps({"problem": problem.name, "variant": problem.variant,
                           "signal": {s: float(v) for s, v in zip(problem.state_names, signal)},
+                          "no_signal": still_states(problem),
                           "score": MEANING, "results": results, "published": [
                               {"label": p.label, "source": p.source, "T": p.T,
                                "lambdas": p.lambdas, "operator": p.operator,

@@ -28,12 +28,6 @@ SPREAD = 0.05
 DRAWS = 1000
 
 
-def default_start(family: Family) -> np.ndarray:
-    """The objective's default start in lambdas: the family's Adams-Bashforth P, or forward
-    difference embedded for the free family."""
-    return family.c.copy() if family.P else np.eye(1, family.N).ravel()
-
-
 def instance_start(problem, family: Family, seed: int, restart: int = 0) -> np.ndarray:
     """The lambdas (N,) of draw ``restart`` of instance ``seed``; a ValueError, in one line,
     if no stable start is found within DRAWS draws."""
@@ -41,7 +35,7 @@ def instance_start(problem, family: Family, seed: int, restart: int = 0) -> np.n
 
     stream = [seed, family.N] + ([restart] if restart else [])
     rng = np.random.default_rng(stream)
-    theta0 = family.theta(default_start(family))
+    theta0 = family.theta(family.default_start())
     for _ in range(DRAWS):
         start = family.lambdas(theta0 + SPREAD * rng.standard_normal(family.dim))
         if np.all(np.isfinite(performance_index(problem, start))):

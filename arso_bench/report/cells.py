@@ -21,6 +21,7 @@ from collections import defaultdict
 import numpy as np
 
 from .runtimes import label, runtime, score_of
+from .units import scored_against
 
 AXES = {"evaluations": "evaluations (the objective's count)",
         "measured": "evaluations at the measured cost of a derivative call",
@@ -94,11 +95,7 @@ def bases(records: list[dict]) -> dict[tuple, tuple[float, str]]:
 def current(ref, record: dict) -> bool:
     """True unless ``record`` was scored against another unit than ``ref`` was made under
     (its score, recomputed from its J against the reference's unit, disagrees)."""
-    J, s = record.get("J"), record.get("score")
-    if J is None or s is None:
-        return True
-    recomputed = float(np.mean(np.log10(np.asarray(J, float) / np.asarray(ref.J_scale, float))))
-    return len(J) == len(ref.J_scale) and abs(recomputed - s) <= 1e-9 * max(1.0, abs(s))
+    return scored_against(record, ref.J_scale) is not False
 
 
 # A run beats its reference when it scores lower by more than this, in decades (ours: the

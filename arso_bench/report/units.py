@@ -26,21 +26,24 @@ def fd_J(facts: dict) -> np.ndarray | None:
     return None
 
 
+def scored_against(record: dict, scale) -> bool | None:
+    """Whether ``record``'s score is its J against ``scale`` (to rounding); None if the
+    record holds no finite J and score to tell by."""
+    J, s = record.get("J"), record.get("score")
+    if J is None or s is None or not np.all(np.isfinite(np.asarray(J, float))):
+        return None
+    J, scale = np.asarray(J, float), np.asarray(scale, float)
+    if J.shape != scale.shape:
+        return False
+    return abs(float(np.mean(np.log10(J / scale))) - s) <= AGREE * max(1.0, abs(s))
+
+
 def unit(records: list[dict], facts: dict | None) -> str:
     """SIGNAL or FORWARD_DIFFERENCE, the unit of the scores of ``records`` (one problem)."""
     J_fd = None if facts is None else fd_J(facts)
-    scored = [r for r in records if r.get("J") is not None and r.get("score") is not None
-              and np.all(np.isfinite(np.asarray(r["J"], float)))]
-    if J_fd is None or not scored:
-        return SIGNAL
-    for r in scored:
-        J = np.asarray(r["J"], float)
-        if J.shape != J_fd.shape:
-            return SIGNAL
-        then = float(np.mean(np.log10(J / J_fd)))
-        if abs(then - r["score"]) > AGREE * max(1.0, abs(then)):
-            return SIGNAL
-    return FORWARD_DIFFERENCE
+    told = [scored_against(r, J_fd) for r in records] if J_fd is not None else []
+    told = [t for t in told if t is not None]
+    return FORWARD_DIFFERENCE if told and all(told) else SIGNAL
 
 
 def old_units(records: list[dict], facts: dict) -> list[str]:
