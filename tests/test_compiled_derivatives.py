@@ -206,3 +206,50 @@ def test_the_library_key_names_what_the_function_is_built_from():
               (p, 2, scale, "score_hessian"), (dataclasses.replace(p, rhs=rhs), 2, scale,
                                                "score_gradient")]
     assert len({key} | {symbolic._library_key(*other) for other in others}) == 5
+
+
+_WAITER = """
+import json, sys
+import casadi as ca
+from arso_bench.engine import native
+
+def build():
+    x = ca.SX.sym("x", 2)
+    return ca.Function("waited", [x], [ca.sin(x[0]) * x[1]])
+
+print("ready", flush=True)
+f = native.load("waited", build, name="waited", label="waited")
+print(json.dumps([type(f).__name__, dict(native.STATS)]), flush=True)
+"""
+
+
+def test_of_processes_wanting_one_library_one_compiles_and_the_others_load_it(tmp_path):
+    """Both processes find the library missing while this one holds its lock, so without the
+    lock both would compile it."""
+    import fcntl
+    import json
+    import os
+    import subprocess
+    import sys
+    import time
+
+
+    env = dict(os.environ, ARSO_BENCH_CACHE_DIR=str(tmp_path))
+    key = native.digest("waited", list(native.compiler()), native._RECIPE)[:40]
+    lock = tmp_path / "derivatives" / f"d{key}.so.lock"
+    lock.parent.mkdir(parents=True)
+    with open(lock, "a") as held:
+        fcntl.flock(held, fcntl.LOCK_EX)
+        waiters = [subprocess.Popen([sys.executable, "-P", "-c", _WAITER], env=env, text=True,
+                                    stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+                   for _ in range(2)]
+        for w in waiters:
+            assert w.stdout.readline().strip() == "ready"
+        time.sleep(1.0)  # both are past their first look at the cache, at the lock
+        assert all(w.poll() is None for w in waiters)
+        fcntl.flock(held, fcntl.LOCK_UN)
+    outcomes = [json.loads(w.communicate(timeout=120)[0]) for w in waiters]
+    assert [kind for kind, _ in outcomes] == ["Native", "Native"]
+    stats = [s for _, s in outcomes]
+    assert sorted(s.get("saves", 0) for s in stats) == [0, 1]
+    assert sorted(s.get("hits", 0) for s in stats) == [0, 1]

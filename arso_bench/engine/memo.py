@@ -16,6 +16,7 @@ import os
 import platform
 import sys
 import tempfile
+from contextlib import contextmanager
 from importlib import metadata
 from pathlib import Path
 from typing import Callable
@@ -64,6 +65,37 @@ def remembered(compute: Callable[[], tuple[float, ...]]) -> tuple[float, ...]:
         except OSError:
             pass  # an unwritable cache costs time, not correctness
     return value
+
+
+@contextmanager
+def exclusive(path: Path):
+    """The block runs while this process alone holds the lock of ``path``, the file a slow
+    computation makes (``path`` with ``.lock`` appended, locked with ``fcntl.flock``).
+
+    Two processes that find the same file missing (two workers starting the same cell of a
+    sweep) would otherwise each compute it, for nothing: with the lock the second waits for
+    the first and then finds the file made. The lock is the operating system's, so a process
+    that dies holding it releases it. Where there is no ``fcntl`` (Windows) or the lock file
+    cannot be made, the block runs unlocked, as each process computing its own copy does:
+    time lost, not correctness (the file is still written atomically).
+    """
+    try:
+        import fcntl
+    except ImportError:
+        yield
+        return
+    try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        handle = open(path.with_name(path.name + ".lock"), "a")
+    except OSError:
+        yield
+        return
+    with handle:
+        fcntl.flock(handle, fcntl.LOCK_EX)
+        try:
+            yield
+        finally:
+            fcntl.flock(handle, fcntl.LOCK_UN)
 
 
 def write_atomically(path: Path, text: str):

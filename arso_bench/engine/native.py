@@ -8,9 +8,11 @@ What is ours:
 - the library is compiled with the machine's C compiler (``$CC``, else ``cc``) and
   ``-fPIC -shared`` into ``<cache>/derivatives/d<key>.so``, the directory of :mod:`.memo`;
   the key is the caller's, who knows what the function was built from, extended here by the
-  compiler's path and version and by how the C is written and compiled (``_RECIPE``). It
-  is written to a temporary name and renamed, so two processes compiling it at once each
-  load a whole library;
+  compiler's path and version and by how the C is written and compiled (``_RECIPE``). One
+  process of the machine compiles it, holding the library's lock (:func:`.memo.exclusive`),
+  while the others that want it wait and then load it (two workers starting the same cell
+  would otherwise each compile it); it is written to a temporary name and renamed, so a
+  process never loads half a library;
 - CasADi writes an SX Function as one straight-line body over local scalars, many of them
   live across the whole body (the reverse sweep reads the forward one), and GCC's register
   allocation grows faster than linearly in it: an aircraft6 Hessian of 43,000 operations
@@ -52,7 +54,7 @@ from typing import Callable
 import numpy as np
 
 from .digest import digest
-from .memo import directory, enabled
+from .memo import directory, enabled, exclusive
 
 # Library traffic of this process, read by the tests: "hits" (loaded from the cache),
 # "saves" (compiled and written).
@@ -192,26 +194,39 @@ def load(key: str, build: Callable, *, name: str, label: str) -> Native | None:
     if not enabled():
         return None
     path = directory() / "derivatives" / f"d{digest(key, list(cc), _RECIPE)[:40]}.so"
-    if path.is_file():
-        try:
-            native = Native(path, name)
-            STATS["hits"] += 1
+    native = _cached(path, name)
+    if native is not None:
+        return native
+    # One process compiles, the others of the machine wait for it and load its library.
+    with exclusive(path):
+        native = _cached(path, name)
+        if native is not None:
             return native
-        except (OSError, AttributeError):
-            pass  # damaged or foreign: compiled again below
-    function = build()
-    if function.n_instructions() > LIMIT:
-        return None
-    try:
-        _compile(function, path, cc[0], label)
-    except (OSError, subprocess.CalledProcessError) as e:
-        detail = (getattr(e, "stderr", "") or str(e)).strip().splitlines()
-        reason = f" ({detail[-1]})" if detail else ""
-        _say_once(f"warning: compiling {label} failed{reason}: derivatives are evaluated by "
-                  "CasADi's virtual machine")
-        return None
+        function = build()
+        if function.n_instructions() > LIMIT:
+            return None
+        try:
+            _compile(function, path, cc[0], label)
+        except (OSError, subprocess.CalledProcessError) as e:
+            detail = (getattr(e, "stderr", "") or str(e)).strip().splitlines()
+            reason = f" ({detail[-1]})" if detail else ""
+            _say_once(f"warning: compiling {label} failed{reason}: derivatives are evaluated "
+                      "by CasADi's virtual machine")
+            return None
     STATS["saves"] += 1
     return Native(path, name)
+
+
+def _cached(path: Path, name: str) -> Native | None:
+    """The library at ``path``, or None if it is absent, damaged or foreign (compiled again)."""
+    if not path.is_file():
+        return None
+    try:
+        native = Native(path, name)
+    except (OSError, AttributeError):
+        return None
+    STATS["hits"] += 1
+    return native
 
 
 def _compile(f, path: Path, cc: str, label: str) -> None:
