@@ -205,7 +205,15 @@ class CasadiOptimizer(Optimizer):
             solver(x0=np.clip(start, lo, hi), lbx=lo, ubx=hi)
         if point.raised is not None:
             raise point.raised
-        raise Termination(f"{self.plugin}: {solver.stats().get('return_status', 'no status')}")
+        try:
+            status = solver.stats().get("return_status", "no status")
+        except RuntimeError as e:
+            # CasADi's sqpmethod returns without setting its status when a step of its own
+            # fails (its convexification's eigenvalue iteration, a QP): the run has ended,
+            # by the method, and stats() cannot build the missing string.
+            status = ("ended without a return status: a step of its own failed (one is "
+                      f"the convexification at max_iter_eig; CasADi: {str(e).splitlines()[-1]})")
+        raise Termination(f"{self.plugin}: {status}")
 
 
 class Ipopt(CasadiOptimizer):
@@ -239,8 +247,14 @@ class Sqpmethod(CasadiOptimizer):
     active-set solver that handles the indefinite Hessians met away from the minimum;
     ``tol = 1e-6`` is CasADi's (primal and dual). Ours: ``max_iter = 100000`` (CasADi: 50),
     ``max_iter_ls = 30`` (CasADi: 3; on the oscillator three backtracks left the first
-    Newton step outside the stable set, where the run ended) and ``convexify_strategy =
-    "eigen-reflect"`` (CasADi: none; the score is not convex away from its minimum).
+    Newton step outside the stable set, where the run ended), ``convexify_strategy =
+    "eigen-reflect"`` (CasADi: none; the score is not convex away from its minimum) and,
+    for that convexification, ``max_iter_eig = 1000`` (CasADi: 200). Its symmetric QR
+    iteration deflates an off-diagonal entry only when it is below 1e-10 times its two
+    diagonal neighbours, so a Hessian with eigenvalues near 0 (the consistent family at
+    N = 8: twolink-arm, aircraft6, cartpole) can need more than 200 iterations; at the
+    limit sqpmethod stops where it is, with no return status (such runs were in the
+    ``standard-quick`` and N = 5-8 stores, ``results/README.md``); at 1000 they go on.
 
     ``qpsol = "qrqp"`` (CasADi's own QP solver, the former default) is kept as an option;
     it fails on this landscape: on aircraft6 at N = 2 it stops at -0.94 with "Convergence
@@ -259,7 +273,7 @@ class Sqpmethod(CasadiOptimizer):
     plugin = "sqpmethod"
     summary = "SQP with exact Hessian and qpOASES (CasADi)"
     defaults = dict(tol=1e-6, max_iter=100000, max_iter_ls=30,
-                    convexify_strategy="eigen-reflect", qpsol="qpoases")
+                    convexify_strategy="eigen-reflect", max_iter_eig=1000, qpsol="qpoases")
 
     # Each QP solver's own options for silence.
     QUIET = {"qpoases": dict(printLevel="none", error_on_fail=False),
@@ -276,4 +290,5 @@ class Sqpmethod(CasadiOptimizer):
         return dict(qpsol=o["qpsol"], qpsol_options=self.QUIET[o["qpsol"]],
                     print_header=False, print_iteration=False, print_status=False,
                     tol_pr=o["tol"], tol_du=o["tol"], max_iter=o["max_iter"],
-                    max_iter_ls=o["max_iter_ls"], convexify_strategy=o["convexify_strategy"])
+                    max_iter_ls=o["max_iter_ls"], convexify_strategy=o["convexify_strategy"],
+                    max_iter_eig=o["max_iter_eig"])

@@ -2,7 +2,7 @@
 import numpy as np
 import pytest
 
-from arso_bench import BudgetExhausted, Objective, get_optimizer, get_problem
+from arso_bench import BudgetExhausted, Objective, get_optimizer, get_problem, optimize
 from arso_bench.optimizers.casadi_methods import Point
 from arso_bench.optimizers.nlopt_methods import ALGORITHMS
 from arso_bench.optimizers.penalty import PENALTY
@@ -85,6 +85,39 @@ def test_casadi_methods_raise_budget_exhausted_for_the_base_class(name):
         get_optimizer(name)._run(objective, objective.start, np.random.default_rng(0))
     assert objective.evaluations == 20
     assert objective.gradient_evaluations > 0
+
+
+def test_sqpmethod_ended_by_a_step_of_its_own_is_done_not_an_error():
+    # max_iter_eig = 1: the convexification's eigenvalue iteration fails at the first
+    # Hessian that is not diagonal, and CasADi's sqpmethod returns with no status string.
+    r = optimize("oscillator", "sqpmethod", 3, seed=0, budget=2000, options=dict(max_iter_eig=1))
+    assert r.status == "done" and r.evaluations < 20
+    assert r.message.startswith("sqpmethod: ended without a return status: a step of its own")
+    r = optimize("oscillator", "sqpmethod", 3, seed=0, budget=2000)
+    assert r.message == "sqpmethod: Solve_Succeeded" and r.evaluations > 20
+
+
+def test_sqpmethod_gives_casadi_its_eigenvalue_iterations():
+    options = get_optimizer("sqpmethod").solver_options()
+    assert options["max_iter_eig"] == 1000 and options["convexify_strategy"] == "eigen-reflect"
+    assert get_optimizer("sqpmethod", max_iter_eig=50).solver_options()["max_iter_eig"] == 50
+
+
+@pytest.mark.slow
+def test_sqpmethod_at_n8_outlives_casadis_200_eigenvalue_iterations():
+    """The first instance of the standard-quick store that ended without a status: with
+    CasADi's 200 iterations sqpmethod stops after about 150 evaluations at -1.2; with ours
+    it runs to its budget, well below."""
+    from arso_bench import get_family, get_problem
+    from arso_bench.harness.instances import instance_start
+
+    p = get_problem("twolink-arm:input1")
+    start = instance_start(p, get_family("consistent", 8), 1450628632)
+    runs = {m: optimize(p, "sqpmethod", 8, seed=0, budget=800, start=start,
+                        family="consistent", options=dict(max_iter_eig=m)) for m in (200, 1000)}
+    assert runs[200].message.startswith("sqpmethod: ended without a return status")
+    assert runs[200].evaluations < 400
+    assert runs[1000].status == "budget" and runs[1000].score < runs[200].score - 0.5
 
 
 class Bowl:

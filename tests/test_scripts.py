@@ -142,7 +142,10 @@ def test_box_shares_quick_rewrites_the_kept_aircraft6_rows(tmp_path):
     out = run(tmp_path, "box_shares", "--quick").splitlines()
     assert out[0] == "python scripts/box_shares.py --quick"
     rows = [line for line in out if line.startswith("aircraft6:input1")]
-    assert len(rows) == 2 and rows == kept_rows(RESULTS / "box_shares.txt", "aircraft6:input1")
+    # Its two rows of the box's shares, and a row per referenced cell of its cubes.
+    assert sum(line.startswith("aircraft6:input1  ") for line in rows) == 2
+    assert any(line.startswith("aircraft6:input1 N=2 consistent") for line in rows)
+    assert rows == kept_rows(RESULTS / "box_shares.txt", "aircraft6:input1")
 
 
 @pytest.mark.process
