@@ -41,8 +41,9 @@ def share(problem, family, rng, lo=-5.0, hi=5.0) -> float:
 
 
 def reference_cubes(names):
-    """(cell, h, share of theta0 +- h, share of [-5, 5]^dim) per referenced cell of ``names``
-    in its suite's family (free at N = 1, consistent from N = 2)."""
+    """(cell, h, share of theta0 +- h) per referenced cell of ``names`` in its suite's family
+    (free at N = 1, consistent from N = 2); h near 0 where the reference is the start itself
+    (forward difference at N = 1), whose cube then runs wholly."""
     rows = []
     for ref in sorted(load().values(), key=lambda r: (names.index(r.problem), r.N)
                       if r.problem in names else (len(names), 0)):
@@ -53,8 +54,7 @@ def reference_cubes(names):
         h = float(np.max(np.abs(family.theta(np.array(ref.lambdas)) - theta0)))
         rng = np.random.default_rng([1978, 1000 + len(rows)])
         rows.append((f"{ref.problem} N={ref.N} {ref.family}", h,
-                     share(problem, family, rng, theta0 - h, theta0 + h),
-                     share(problem, family, rng)))
+                     share(problem, family, rng, theta0 - h, theta0 + h)))
     return rows
 
 
@@ -86,12 +86,12 @@ def main():
         cubes = reference_cubes(names)
         print()
         print(f"the smallest cube theta0 +- h about the start that holds the cell's reference, "
-              f"and the share of {SAMPLES} uniform points of it whose run ends, beside the "
-              "share of [-5, 5]^dim, per referenced cell in its suite's family")
-        cell_width = max((len(c[0]) for c in cubes), default=4)
-        print(f"{'cell':<{cell_width}}  {'h':>6}  {'cube':>6}  {'[-5,5]':>6}")
-        for cell, h, inner, outer in cubes:
-            print(f"{cell:<{cell_width}}  {h:6.2f}  {inner:6.1%}  {outer:6.1%}")
+              f"and the share of {SAMPLES} uniform points of it whose run ends (the share of "
+              "[-5, 5]^dim is above), per referenced cell in its suite's family")
+        cell_width = width + len(" N=8 consistent")  # the same columns with --quick
+        print(f"{'cell':<{cell_width}}  {'h':>6}  {'cube':>6}")
+        for cell, h, inner in cubes:
+            print(f"{cell:<{cell_width}}  {h:6.2f}  {inner:6.1%}")
 
 
 if __name__ == "__main__":

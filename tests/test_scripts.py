@@ -3,6 +3,7 @@
 Each writes into a temporary file instead of results/, takes ``--quick`` where it offers it,
 and is held to a value that results/REPRODUCTION.md or results/README.md quotes.
 """
+import json
 import re
 import subprocess
 import sys
@@ -154,3 +155,28 @@ def test_signal_scales_quick_rewrites_the_kept_aircraft6_rows(tmp_path):
     assert out[0] == "python scripts/signal_scales.py --quick"
     rows = [line for line in out if line.startswith("aircraft6:")]
     assert len(rows) == 2 and rows == kept_rows(RESULTS / "signal_scales.txt", "aircraft6:")
+
+
+def test_thin_traces_keeps_all_but_j_and_lambdas_in_either_packing(tmp_path):
+    from arso_bench.harness.record import TRACE_SCHEMA
+    from arso_bench.harness.store import read_records
+
+    traces = [{"schema": TRACE_SCHEMA, "run_id": f"{i:016x}", "evaluations": [1, 7],
+               "seconds": [0.001, 0.02], "score": [-0.5 - i, -1.25 - i],
+               "calls": [[1, 0, 0], [5, 1, 0]], "J": [[0.1, 0.2], [0.05, 0.1]],
+               "lambdas": [[1.0, 0.0], [1.5, -0.5]]} for i in range(3)]
+    source = tmp_path / "traces.jsonl"
+    source.write_text("".join(json.dumps(t) + "\n" for t in traces))
+    thinned = [{k: v for k, v in t.items() if k not in ("J", "lambdas")} for t in traces]
+    for suffix in (".gz", ".xz"):
+        out = tmp_path / f"thin{suffix}"
+        for _ in range(2):  # the same traces, the same bytes
+            before = out.read_bytes() if out.exists() else None
+            done = subprocess.run([sys.executable, str(SCRIPTS / "thin_traces.py"), str(source),
+                                   "--out", str(out)], capture_output=True, text=True)
+            assert done.returncode == 0, done.stderr
+            assert before is None or out.read_bytes() == before
+        assert read_records(out, TRACE_SCHEMA) == thinned
+    done = subprocess.run([sys.executable, str(SCRIPTS / "thin_traces.py"), str(source),
+                           "--out", str(tmp_path / "thin.bz2")], capture_output=True, text=True)
+    assert done.returncode == 2 and "--out must end in .gz or .xz" in done.stderr

@@ -1,6 +1,7 @@
 """The store's files directly, without a sweep: what a line must be, the repair of a cut-off
 last line, superseded errors, orphan traces, the lock, and the JSON files beside the runs."""
 import gzip
+import lzma
 import json
 import os
 import resource
@@ -197,12 +198,33 @@ def test_compressed_traces_are_read_and_refused_for_writing(tmp_path):
     (tmp_path / "traces.jsonl.gz").write_bytes(gzip.compress(line(t1)))
     store = quietly(lambda: Store(tmp_path))
     assert store.traces_path.name == "traces.jsonl.gz" and store.traces == {r1["run_id"]: t1}
-    with pytest.raises(StoreError, match=r"traces.jsonl.gz is compressed: gunzip it to add "
-                       r"runs to the store$"):
+    with pytest.raises(StoreError, match=r"traces.jsonl.gz is compressed: decompress it to "
+                       r"add runs to the store$"):
         Store(tmp_path, writable=True)
     # No traces file at all: no traces.
     (tmp_path / "traces.jsonl.gz").unlink()
     assert quietly(lambda: Store(tmp_path)).traces == {}
+
+
+@pytest.mark.parametrize("suffix, pack", [(".gz", gzip.compress), (".xz", lzma.compress)])
+def test_compressed_records_are_read_and_refused_for_writing(tmp_path, suffix, pack):
+    r1, t1 = run(1, "done")
+    r2, _ = run(2, "budget")
+    write_store(tmp_path, [r1, r2], [t1])
+    plain = quietly(lambda: Store(tmp_path)).records
+    for name in ("runs.jsonl", "traces.jsonl"):
+        (tmp_path / f"{name}{suffix}").write_bytes(pack((tmp_path / name).read_bytes()))
+        (tmp_path / name).unlink()
+    store = quietly(lambda: Store(tmp_path))
+    assert store.runs_path.name == f"runs.jsonl{suffix}" and store.records == plain
+    assert store.traces_path.name == f"traces.jsonl{suffix}"
+    assert store.traces == {r1["run_id"]: t1}
+    with pytest.raises(StoreError, match=rf"runs.jsonl\{suffix} is compressed: decompress it "
+                       r"to add runs to the store$"):
+        Store(tmp_path, writable=True)
+    (tmp_path / f"t.jsonl{suffix}").write_bytes(pack(b"x" * 100)[:-12])
+    with pytest.raises(StoreError, match="the compressed file is damaged$"):
+        read_records(tmp_path / f"t.jsonl{suffix}")
 
 
 def test_opening_refuses_a_directory_that_is_no_store_or_is_locked(tmp_path):

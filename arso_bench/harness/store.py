@@ -3,8 +3,9 @@
 Layout of a store ``DIR``::
 
     runs.jsonl      one record per finished run (see :mod:`arso_bench.harness.record`)
-    traces.jsonl    one trace per run, keyed by run_id (or traces.jsonl.gz, the same file
-                    compressed for keeping, which read-only stores read as it is)
+    traces.jsonl    one trace per run, keyed by run_id
+                    (either as ``.jsonl.xz`` or ``.jsonl.gz``: the same file compressed for
+                    keeping, which a read-only store reads as it is)
     sweep.json      how the sweeps that filled the store were started, and how long they took
     problems.json   per problem: states, units, classical operators' J, the N = 2 landscape
     summary.csv, report.md, figures/   written by ``report`` from the files above
@@ -23,6 +24,7 @@ from __future__ import annotations
 import fcntl
 import gzip
 import json
+import lzma
 import os
 import re
 import warnings
@@ -48,6 +50,10 @@ def _dumps(obj) -> bytes:
     return (json.dumps(obj, allow_nan=False, separators=(",", ":")) + "\n").encode()
 
 
+# The compressed forms a kept store's files may take, by suffix, with how each is read.
+PACKED = {".xz": lzma.decompress, ".gz": gzip.decompress}
+
+
 def read_records(path, schema: str = RUN_SCHEMA, repair: bool = False) -> list[dict]:
     """The records in a store's JSON-lines file ``path`` (runs.jsonl by default).
 
@@ -65,11 +71,11 @@ def read_records(path, schema: str = RUN_SCHEMA, repair: bool = False) -> list[d
     path = Path(path)
     try:
         data = path.read_bytes() if path.exists() else b""
-        if path.suffix == ".gz":
-            data = gzip.decompress(data)
+        if path.suffix in PACKED:
+            data = PACKED[path.suffix](data)
     except OSError as exc:  # a directory, no permission, or not gzip data
         raise StoreError(f"cannot read {path}: {exc.strerror or exc}") from None
-    except (EOFError, zlib.error):
+    except (EOFError, zlib.error, lzma.LZMAError):
         raise StoreError(f"cannot read {path}: the compressed file is damaged") from None
     *lines, tail = data.split(b"\n")
     out = []
@@ -140,13 +146,8 @@ class Store:
     def __init__(self, directory, writable: bool = False):
         self.directory = Path(directory)
         self.writable = writable
-        self.runs_path = self.directory / "runs.jsonl"
-        self.traces_path = self.directory / "traces.jsonl"
-        packed = self.directory / "traces.jsonl.gz"
-        if packed.exists():
-            if writable:
-                raise StoreError(f"{packed} is compressed: gunzip it to add runs to the store")
-            self.traces_path = packed
+        self.runs_path = self._file("runs.jsonl")
+        self.traces_path = self._file("traces.jsonl")
         if writable:
             try:
                 self.directory.mkdir(parents=True, exist_ok=True)
@@ -174,6 +175,18 @@ class Store:
         if writable and len(kept) < len(traces):
             self._rewrite(self.traces_path, kept)
         self.traces = {t["run_id"]: t for t in kept}
+
+    def _file(self, name: str) -> Path:
+        """The store's file ``name``, or its compressed copy (``PACKED``) where that is kept,
+        read as it is; a StoreError, one line, for a writable store."""
+        for suffix in PACKED:
+            packed = self.directory / f"{name}{suffix}"
+            if packed.exists():
+                if self.writable:
+                    raise StoreError(f"{packed} is compressed: decompress it to add runs to "
+                                     "the store")
+                return packed
+        return self.directory / name
 
     def _open(self, path: Path) -> int:
         try:
