@@ -162,7 +162,8 @@ class SuiteTable(SphinxDirective):
 
     Per optimizer and N: the median over the store's instances of ``:column:`` (infinite
     where a run never got there) and, in brackets, the share of instances where it is
-    finite; '-' where the median is infinite (fewer than half got there).
+    finite; '-' where the median is infinite (fewer than half got there). An optimizer
+    column with none of these N (a suite's free column, run at N = 1 only) has no row.
     """
 
     required_arguments = 1
@@ -189,7 +190,8 @@ class SuiteTable(SphinxDirective):
                 median = statistics.median(values)
                 shown = f"{median:.0f}" if math.isfinite(median) else "-"
                 out.append(f"{shown} ({share:.0%})")
-            rows.append(out)
+            if any(out[1:]):  # a column run at none of these N (a family's N = 1) is left out
+                rows.append(out)
         return [_table(["optimizer"] + [f"N = {N}" for N in Ns], rows)]
 
 
