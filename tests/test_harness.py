@@ -115,7 +115,7 @@ def test_compressed_traces_are_read_as_they_are(local_store, tmp_path):
     (directory / "traces.jsonl.gz").write_bytes(gzip.compress(traces.read_bytes()))
     traces.unlink()
     assert Store(directory).traces == Store(local_store).traces
-    with pytest.raises(StoreError, match="gunzip"):
+    with pytest.raises(StoreError, match="decompress it to add runs"):
         Store(directory, writable=True)
 
 
