@@ -251,8 +251,8 @@ class Sqpmethod(CasadiOptimizer):
     "eigen-reflect"`` (CasADi: none; the score is not convex away from its minimum) and,
     for that convexification, ``max_iter_eig = 1000`` (CasADi: 200). Its symmetric QR
     iteration deflates an off-diagonal entry only when it is below 1e-10 times its two
-    diagonal neighbours, so a Hessian with eigenvalues near 0 (the consistent family at
-    N = 8: twolink-arm, aircraft6, cartpole) can need more than 200 iterations; at the
+    diagonal neighbours, so a Hessian with eigenvalues near 0 (met at N = 6 to 8 on most
+    systems, in either family) can need more than 200 iterations; at the
     limit sqpmethod stops where it is, with no return status (such runs were in the
     ``standard-quick`` and N = 5-8 stores, ``results/README.md``); at 1000 they go on.
 
