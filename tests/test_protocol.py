@@ -74,6 +74,25 @@ def test_instance_starts_follow_the_stated_distribution_in_the_family():
     np.testing.assert_array_equal(a, instance_start(p, fam, 5, 1))
 
 
+def test_a_cell_whose_default_start_diverges_gets_stable_starts_further_out():
+    # Forward difference diverges on dc-motor-stiff (N = 1) and spring-chain (N = 2):
+    # no draw at SPREAD runs; the widened spread finds stable operators, reproducibly.
+    from arso_bench import performance_index
+
+    for name, N, family in (("dc-motor-stiff", 1, "free"), ("spring-chain", 2, "consistent")):
+        p, fam = get_problem(name), get_family(family, N)
+        start = instance_start(p, fam, 3)
+        assert np.all(np.isfinite(performance_index(p, start)))
+        assert not np.all(np.isfinite(performance_index(p, fam.default_start())))
+        assert np.max(np.abs(fam.theta(start) - fam.theta(fam.default_start()))) > 4 * SPREAD
+        np.testing.assert_array_equal(start, instance_start(p, fam, 3))
+    # A cell whose first spread holds stable draws keeps its draw: theta0 + SPREAD z.
+    p, fam = get_problem("oscillator"), get_family("free", 2)
+    z = np.random.default_rng([4, 2]).standard_normal(2)
+    np.testing.assert_array_equal(instance_start(p, fam, 4),
+                                  fam.lambdas(fam.theta(fam.default_start()) + SPREAD * z))
+
+
 def test_a_method_that_stops_early_is_restarted_in_its_budget_and_counted():
     options = (("xatol", 1e-3), ("fatol", 1e-3))
     once = RunSpec("oscillator", "nelder-mead", options, 2, 11, 800, instance=True)
